@@ -14,6 +14,7 @@ add_library(geri_geometry STATIC
   src/butterfly.cpp
   src/simplify.cpp
   src/surface_compare.cpp
+  src/curvature.cpp
 )
 target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb)

@@ -23,6 +23,7 @@
 //   * Reported errors (SimplifyStats::maxCost, SimplifyOptions::maxError) are √cost / d.
 #include "geri/geometry/simplify.h"
 
+#include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 
 #include "simplify_internal.h"

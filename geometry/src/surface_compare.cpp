@@ -6,6 +6,7 @@
 #include "surface_compare_internal.h"
 
 #include "geri/core/error.h"
+#include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 
 #include <tbb/blocked_range.h>

@@ -21,12 +21,6 @@ size_t removeDegenerateFaces(PolygonMesh& mesh);
 // Replaces any normals the mesh had.
 void computeVertexNormals(PolygonMesh& mesh);
 
-// |κ1| + |κ2| at a vertex from its discrete integrals: the angle sum Σα of its corners (the
-// integral Gaussian curvature is 2π − Σα inside, π − Σα on a boundary), the integral absolute
-// mean curvature ¼ Σ ‖e‖·|β| over its edges (β the dihedral angles) and its area (a third of
-// its triangles'): 2|H| where K ≥ 0, else 2√(H² − K) (Kim, Kim & Lee 2002, DDEM). 0 for no area.
-double absolutePrincipalCurvatureSum(double angleSum, bool boundary, double integralAbsMean, double vertexArea);
-
 // Splits vertices where per-corner attributes differ and triangulates every polygon (quads
 // along their shorter diagonal, larger polygons by ear clipping in their best-fit plane).
 TriangleMesh toTriangleMesh(const PolygonMesh& mesh);

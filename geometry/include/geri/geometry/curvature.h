@@ -1,0 +1,61 @@
+// Curvature of triangle meshes, per vertex: the discrete integral estimators (angle defect,
+// dihedral and cotangent mean curvature), principal curvatures and directions, and the
+// affine-invariant normal, shape operator and curvatures.
+#pragma once
+
+#include "geri/core/vec.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace geri {
+
+// The estimator behind k1, k2, dir1, dir2 (and the signed H and K reported with them).
+enum class PrincipalCurvatureMethod {
+  Tensor,  // Rusinkiewicz 2004, "Estimating curvatures and their derivatives on triangle meshes"
+  Fit,     // least-squares fit over the neighbourhood (see curvature.cpp); the default
+};
+
+struct CurvatureOptions {
+  bool discrete = true;    // gaussian, mean (cotangent), abs_mean (dihedral), abs_principal_sum
+  bool principal = true;   // k1, k2, dir1, dir2
+  bool affine = false;     // affine normal, shape operator and curvatures (needs K > 0)
+  PrincipalCurvatureMethod method = PrincipalCurvatureMethod::Fit;
+  int rings = 2;                // neighbourhood of the fitting estimator and the affine normal: 1 or 2
+  int smoothingIterations = 0;  // rounds of area-weighted one-ring averaging of the scalar fields
+};
+
+// One entry per vertex in every vector that was computed (empty otherwise). Curvatures are in
+// inverse model units (Gaussian ones squared); unit vectors are in model space.
+struct CurvatureField {
+  // Discrete estimators (Meyer, Desbrun, Schröder & Barr 2003; mixed Voronoi areas).
+  std::vector<double> gaussianCurvature;   // (2π − Σα)/S inside, (π − Σα)/S on a boundary
+  std::vector<double> meanCurvature;       // signed, from the cotangent Laplacian, + where convex
+  std::vector<double> absMeanCurvature;    // (¼ Σ ‖e‖·|β|)/S: ∫|H| only where H keeps its sign
+  std::vector<double> absPrincipalSum;     // |κ1| + |κ2| from the two above (Kim, Kim & Lee 2002)
+  // Principal curvatures k1 ≥ k2 and their directions (tangent, unit, dir1 ⟂ dir2).
+  std::vector<double> k1, k2;
+  std::vector<Vec3f> dir1, dir2;
+  // Affine-invariant structures (Vieira, Martinez, Andrade & Lewiner): the Blaschke normal ξ,
+  // H_a = ½ tr S_a, K_a = det S_a and the affine principal curvatures.
+  std::vector<Vec3f> affineNormal;
+  std::vector<double> affineMeanCurvature, affineGaussianCurvature, affineK1, affineK2;
+  // 1 where every computed field is defined at the vertex; 0 where some is not (for example the
+  // affine ones where K ≤ 0, or isolated vertices). Undefined values are 0, never NaN.
+  std::vector<uint8_t> valid;
+  // ∫|κ1| + |κ2| and (∫ κ1² + κ2²)^½ over the mesh (the L1 and L2 norms of principal curvature).
+  double principalL1 = 0, principalL2 = 0;
+};
+
+// Estimates curvature on a triangle mesh given by vertex positions and three indices per
+// triangle. The mesh may have boundaries; non-manifold edges add nothing to the one-ring sums.
+CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& triangles,
+                                 const CurvatureOptions& options = {});
+
+// |κ1| + |κ2| at a vertex from its discrete integrals: the angle sum Σα of its corners (the
+// integral Gaussian curvature is 2π − Σα inside, π − Σα on a boundary), the integral absolute
+// mean curvature ¼ Σ ‖e‖·|β| over its edges and its area: 2|H| where K ≥ 0, else 2√(H² − K)
+// (Kim, Kim & Lee 2002, DDEM). 0 for no area.
+double absolutePrincipalCurvatureSum(double angleSum, bool boundary, double integralAbsMean, double vertexArea);
+
+}  // namespace geri
