@@ -2,13 +2,14 @@
 //   QEM:  Garland & Heckbert 1997, "Surface Simplification Using Quadric Error Metrics".
 //   DDEM: Kim, Kim & Lee 2002, "Discrete Differential Error Metric for Surface Simplification".
 //
-// Design: an indexed triangle array with per-vertex incident-face lists (small vectors), one
-// binary heap of edge collapses invalidated lazily by per-vertex version counters (and
-// compacted when stale entries pile up), per-vertex feature-edge counts recomputed only
-// around collapses touching a feature, and the
-// legality checks (link condition, normal flips, triangle quality, boundary/seam rules) run
-// when an entry is popped. When the heap runs dry before the target, it is refilled once per
-// round from all remaining edges (entries refused earlier may have become legal).
+// Design: an indexed triangle array whose corners are threaded into one singly linked list per
+// vertex (its incident faces; no per-vertex allocations, and a face's links share its cache
+// lines), vertices renumbered along a Morton curve for locality, per-vertex version counters
+// that make collapse candidates stale lazily, and per-vertex feature-edge counts recomputed
+// only around collapses touching a feature. Two schedules (see runPasses and runGreedy): QEM
+// in sorted passes over all edges, parallel in costing and sorting; DDEM, whose costs depend on
+// the neighbourhood, strictly cheapest first from a heap. The legality checks (link condition,
+// normal flips, triangle quality, boundary/seam rules) run when a collapse is about to be taken.
 //
 // Units and normalisation (d = the input bounding-box diagonal):
 //   * Face quadrics are weighted by area / (mean input face area), so that Q is dimensionless
@@ -30,6 +31,10 @@
 
 #include "geri/core/error.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -41,6 +46,7 @@
 
 namespace geri {
 namespace {
+
 
 // Weight of the boundary / seam constraint planes relative to a face quadric.
 constexpr double kFeatureWeight = 1000.0;
@@ -186,12 +192,22 @@ double fanIntegralCurvature(uint32_t center, const FanTriangle* fan, size_t coun
   return curvature * area;
 }
 
+// 16 bytes, so that sifting through a heap of millions touches half the cache lines: the cost
+// in single precision (it only orders the collapses; each is re-evaluated in double when
+// popped) and the low 16 bits of the endpoints' versions (a vertex moved 65,536 times between
+// push and pop would pass for current; its collapse is still re-evaluated and re-checked).
 struct HeapEntry {
-  double cost;
+  float cost;
   uint32_t a, b;
-  uint32_t versionA, versionB;
-  bool operator<(const HeapEntry& o) const { return cost > o.cost; }  // min-heap with std::push_heap
+  uint16_t versionA, versionB;
 };
+static_assert(sizeof(HeapEntry) == 16);
+// Ties in cost go by vertex ids, so the order (and the result) is the same for any thread count.
+inline bool cheaperCandidate(const HeapEntry& x, const HeapEntry& y) {
+  return x.cost < y.cost || (x.cost == y.cost && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+}
+// The heap order of std::push_heap / pop_heap for a min-heap.
+inline bool laterCandidate(const HeapEntry& x, const HeapEntry& y) { return cheaperCandidate(y, x); }
 
 // A chosen collapse: `remove` merges into `keep`, which moves to `position`; attributes become
 // (1−t)·attr(remove) + t·attr(keep).
@@ -216,9 +232,10 @@ class Simplifier {
 
  private:
   void load(const PolygonMesh& mesh, const std::string& source);
+  void reorderForLocality(const Vec3d& lo, const Vec3d& hi);
   size_t edgeFaces(uint32_t a, uint32_t b, uint32_t* out) const;
   bool isFeatureEdge(uint32_t a, uint32_t b) const;
-  int countFeatureEdges(uint32_t x);
+  int countFeatureEdges(uint32_t x) const;
   uint32_t cornerOf(uint32_t face, uint32_t vertex) const {
     const auto& t = tris_[face];
     return 3 * face + (t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2));
@@ -226,15 +243,42 @@ class Simplifier {
   Collapse evaluate(uint32_t a, uint32_t b);
   double ddemTerms(const Collapse& c, const uint32_t* removedFaces, size_t removedCount);
   size_t gatherFan(uint32_t x, const Collapse* virt, const uint32_t* removedFaces, size_t removedCount);
-  bool legal(const Collapse& c, SimplifyStats& stats);
+  // Whether collapse c keeps the mesh manifold, unflipped and free of new needles; *removedFaces
+  // receives how many faces it would remove.
+  bool legal(const Collapse& c, SimplifyStats& stats, size_t* removedFaces);
   void apply(const Collapse& c);
   void pushEdgesAround(uint32_t v);
-  void fillHeap();
+  void collectCandidates(bool sorted);
+  void runPasses(size_t target, double maxError, SimplifyStats& stats);
+  void runGreedy(size_t target, double maxError, SimplifyStats& stats);
+  bool take(const Collapse& c, size_t target, SimplifyStats& stats);
+  void pushCandidate(const Collapse& c, uint32_t a, uint32_t b);
   // Neither endpoint moved or vanished since the entry was pushed.
+  // (A removed vertex's version is kDead, which no entry carries.)
   bool current(const HeapEntry& e) const {
-    return vertexAlive_[e.a] && vertexAlive_[e.b] && versions_[e.a] == e.versionA && versions_[e.b] == e.versionB;
+    const uint32_t va = versions_[e.a], vb = versions_[e.b];
+    return va != kNone && vb != kNone && uint16_t(va) == e.versionA && uint16_t(vb) == e.versionB;
   }
-  void compactHeap();
+  HeapEntry entryFor(const Collapse& c, uint32_t a, uint32_t b) const {
+    return {float(c.cost), a, b, uint16_t(versions_[a]), uint16_t(versions_[b])};
+  }
+  bool alive(uint32_t v) const { return versions_[v] != kNone; }
+  // The faces around v, as a range over its corner list.
+  struct FaceRange {
+    const uint32_t* next;
+    uint32_t first;
+    struct Iterator {
+      const uint32_t* next;
+      uint32_t corner;
+      uint32_t operator*() const { return corner / 3; }
+      Iterator& operator++() { corner = next[corner]; return *this; }
+      bool operator!=(const Iterator& o) const { return corner != o.corner; }
+    };
+    Iterator begin() const { return {next, first}; }
+    Iterator end() const { return {next, kNone}; }
+  };
+  FaceRange facesOf(uint32_t v) const { return {nextCorner_.data(), firstCorner_[v]}; }
+  void unlinkCorner(uint32_t v, uint32_t corner);
   PolygonMesh output() const;
   // √(cost / Σ quadric weights) / d: the weighted RMS distance to the quadric's planes (plus the
   // DDEM terms), relative to the bounding-box diagonal.
@@ -250,16 +294,19 @@ class Simplifier {
   std::vector<std::array<uint32_t, 3>> tris_;
   std::vector<bool> faceRemoved_;
   std::vector<int32_t> faceMaterials_;
-  std::vector<std::vector<uint32_t>> vertexFaces_;
+  std::vector<uint32_t> firstCorner_;  // per vertex: its first corner (3·face + k), or kNone
+  std::vector<uint32_t> nextCorner_;   // per corner: the next corner of the same vertex, or kNone
+  std::vector<uint32_t> valence_;      // per vertex: the number of faces in its list
   std::vector<Quadric> quadrics_;
-  std::vector<uint32_t> versions_;
-  std::vector<bool> vertexAlive_;
+  std::vector<uint32_t> versions_;     // per vertex: bumped when it moves; kNone once removed
   std::vector<uint8_t> featureCount_;
   std::vector<double> curvature_;  // DDEM: cached integral (|κ1|+|κ2|)·area per vertex
   std::vector<uint32_t> stamp_;
   uint32_t stampCounter_ = 0;
-  std::vector<HeapEntry> heap_;
-  size_t compactAt_ = 0;  // with 2 × faces, the heap size that triggers compactHeap()
+  std::vector<HeapEntry> candidates_;  // this pass's collapses, cheapest first; or the greedy heap
+  size_t compactAt_ = 0;               // greedy: the heap size that triggers a compaction
+  bool greedy_ = false;
+  std::vector<std::vector<HeapEntry>> candidateBlocks_;
   std::vector<FanTriangle> fan_;
   std::vector<uint32_t> ringScratch_;
 
@@ -331,60 +378,68 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
     }
   }
   faceCount_ = tris_.size();
+  reorderForLocality(lo, hi);
   faceRemoved_.assign(tris_.size(), false);
 
-  std::vector<uint32_t> valence(vertexCount, 0);
-  for (const auto& t : tris_) ++valence[t[0]], ++valence[t[1]], ++valence[t[2]];
-  vertexFaces_.resize(vertexCount);
-  for (size_t v = 0; v < vertexCount; ++v) vertexFaces_[v].reserve(valence[v]);
+  firstCorner_.assign(vertexCount, kNone);
+  nextCorner_.assign(3 * tris_.size(), kNone);
+  valence_.assign(vertexCount, 0);
   double totalArea = 0;
+  for (uint32_t f = uint32_t(tris_.size()); f-- > 0;) {  // backwards, so each list runs in face order
+    for (uint32_t k = 0; k < 3; ++k) {
+      const uint32_t v = tris_[f][k];
+      nextCorner_[3 * f + k] = firstCorner_[v];
+      firstCorner_[v] = 3 * f + k;
+      ++valence_[v];
+    }
+  }
   for (uint32_t f = 0; f < tris_.size(); ++f) {
-    for (uint32_t v : tris_[f]) vertexFaces_[v].push_back(f);
     const auto& t = tris_[f];
     totalArea += 0.5 * length(cross(positions_[t[1]] - positions_[t[0]], positions_[t[2]] - positions_[t[0]]));
   }
   const double meanArea = tris_.empty() ? 1.0 : totalArea / double(tris_.size());
   faceWeight_ = meanArea > 0 ? 1.0 / meanArea : 1.0;
 
-  vertexAlive_.assign(vertexCount, false);
-  for (size_t v = 0; v < vertexCount; ++v) vertexAlive_[v] = !vertexFaces_[v].empty();
   versions_.assign(vertexCount, 0);
+  for (size_t v = 0; v < vertexCount; ++v) {
+    if (valence_[v] == 0) versions_[v] = kNone;
+  }
   stamp_.assign(vertexCount, 0);
 
-  // Quadrics: area-weighted face planes, plus constraint planes along feature edges.
+  // Quadrics: area-weighted face planes, plus constraint planes along feature edges, gathered
+  // per vertex (in parallel, and in the same order whatever the thread count). A feature edge
+  // a → b of face f adds the plane through it perpendicular to f to both a and b.
   quadrics_.assign(vertexCount, Quadric{});
-  for (uint32_t f = 0; f < tris_.size(); ++f) {
-    const auto& t = tris_[f];
-    const Vec3d p0 = positions_[t[0]], p1 = positions_[t[1]], p2 = positions_[t[2]];
-    Vec3d n = cross(p1 - p0, p2 - p0);
-    const double len = length(n);
-    if (!(len > 0)) continue;
-    n = n * (1.0 / len);
-    const Quadric q = Quadric::plane(n, -dot(n, p0), 0.5 * len * faceWeight_);
-    for (uint32_t v : t) quadrics_[v] += q;
-  }
   featureCount_.assign(vertexCount, 0);
-  for (uint32_t f = 0; f < tris_.size(); ++f) {
-    const auto& t = tris_[f];
-    const Vec3d p0 = positions_[t[0]], p1 = positions_[t[1]], p2 = positions_[t[2]];
-    const Vec3d n = cross(p1 - p0, p2 - p0);
-    if (!(length(n) > 0)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (!isFeatureEdge(a, b)) continue;
-      const Vec3d e = positions_[b] - positions_[a];
-      Vec3d m = cross(e, n);
-      const double ml = length(m);
-      if (!(ml > 0)) continue;
-      m = m * (1.0 / ml);
-      const Quadric q = Quadric::plane(m, -dot(m, positions_[a]), kFeatureWeight * dot(e, e) * faceWeight_);
-      quadrics_[a] += q;
-      quadrics_[b] += q;
+  auto featurePlane = [&](uint32_t a, uint32_t b, const Vec3d& n) {
+    const Vec3d e = positions_[b] - positions_[a];
+    Vec3d m = cross(e, n);
+    const double ml = length(m);
+    if (!(ml > 0)) return Quadric{};
+    m = m * (1.0 / ml);
+    return Quadric::plane(m, -dot(m, positions_[a]), kFeatureWeight * dot(e, e) * faceWeight_);
+  };
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, uint32_t(vertexCount), 4096), [&](const tbb::blocked_range<uint32_t>& range) {
+    for (uint32_t v = range.begin(); v < range.end(); ++v) {
+      if (!alive(v)) continue;
+      Quadric q;
+      for (uint32_t f : facesOf(v)) {
+        const auto& t = tris_[f];
+        const Vec3d p0 = positions_[t[0]], p1 = positions_[t[1]], p2 = positions_[t[2]];
+        Vec3d n = cross(p1 - p0, p2 - p0);
+        const double len = length(n);
+        if (!(len > 0)) continue;
+        n = n * (1.0 / len);
+        q += Quadric::plane(n, -dot(n, p0), 0.5 * len * faceWeight_);
+        const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+        const uint32_t next = t[(k + 1) % 3], prev = t[(k + 2) % 3];
+        if (isFeatureEdge(v, next)) q += featurePlane(v, next, n);
+        if (isFeatureEdge(prev, v)) q += featurePlane(prev, v, n);
+      }
+      quadrics_[v] = q;
+      featureCount_[v] = uint8_t(std::min(countFeatureEdges(v), 255));
     }
-  }
-  for (uint32_t v = 0; v < vertexCount; ++v) {
-    if (vertexAlive_[v]) featureCount_[v] = uint8_t(std::min(countFeatureEdges(v), 255));
-  }
+  });
 
   ddem_ = options_.method == SimplifyMethod::Ddem;
   curvatureScale_ = kCurvatureScale * options_.curvatureWeight * diagonal_;
@@ -392,17 +447,74 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
   if (curvatureOn_) {
     curvature_.assign(vertexCount, 0.0);
     for (uint32_t v = 0; v < vertexCount; ++v) {
-      if (!vertexAlive_[v]) continue;
+      if (!alive(v)) continue;
       const size_t n = gatherFan(v, nullptr, nullptr, 0);
       curvature_[v] = fanIntegralCurvature(v, fan_.data(), n);
     }
   }
 }
 
+// Renumbers vertices along a Morton curve and sorts the faces by their first vertex, so that
+// neighbours share cache lines: every collapse touches a few dozen scattered vertex records,
+// and in file order (e.g. after subdivision) those are mostly cache misses.
+void Simplifier::reorderForLocality(const Vec3d& lo, const Vec3d& hi) {
+  const size_t vertexCount = positions_.size();
+  if (vertexCount < 4096) return;
+  auto spread = [](uint64_t x) {  // 21 bits to every third of 63
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+  };
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const double scale = extent > 0 ? double(0x1fffff) / extent : 0.0;
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(vertexCount);
+  tbb::parallel_for(size_t(0), vertexCount, [&](size_t v) {
+    const Vec3d& p = positions_[v];
+    const uint64_t x = uint64_t((p.x - lo.x) * scale), y = uint64_t((p.y - lo.y) * scale), z = uint64_t((p.z - lo.z) * scale);
+    keyed[v] = {spread(x) | spread(y) << 1 | spread(z) << 2, uint32_t(v)};
+  });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<uint32_t> newIndex(vertexCount);
+  for (uint32_t i = 0; i < vertexCount; ++i) newIndex[keyed[i].second] = i;
+  auto permute = [&](auto& values) {
+    if (values.empty()) return;
+    std::remove_reference_t<decltype(values)> sorted(values.size());
+    for (uint32_t i = 0; i < vertexCount; ++i) sorted[i] = values[keyed[i].second];
+    values.swap(sorted);
+  };
+  permute(positions_);
+  permute(vertexNormals_);
+  permute(vertexUvs_);
+  for (auto& t : tris_) t = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+
+  std::vector<std::pair<uint32_t, uint32_t>> faceKey(tris_.size());
+  for (uint32_t f = 0; f < tris_.size(); ++f) faceKey[f] = {std::min({tris_[f][0], tris_[f][1], tris_[f][2]}), f};
+  tbb::parallel_sort(faceKey.begin(), faceKey.end());
+  std::vector<std::array<uint32_t, 3>> sortedTris(tris_.size());
+  for (size_t i = 0; i < faceKey.size(); ++i) sortedTris[i] = tris_[faceKey[i].second];
+  tris_.swap(sortedTris);
+  if (!faceMaterials_.empty()) {
+    std::vector<int32_t> sorted(faceMaterials_.size());
+    for (size_t i = 0; i < faceKey.size(); ++i) sorted[i] = faceMaterials_[faceKey[i].second];
+    faceMaterials_.swap(sorted);
+  }
+  if (!cornerUvs_.empty()) {
+    std::vector<uint32_t> sorted(cornerUvs_.size());
+    for (size_t i = 0; i < faceKey.size(); ++i) {
+      for (int k = 0; k < 3; ++k) sorted[3 * i + k] = cornerUvs_[3 * faceKey[i].second + k];
+    }
+    cornerUvs_.swap(sorted);
+  }
+}
+
 // The faces containing both a and b (up to 3 stored; the count is exact).
 size_t Simplifier::edgeFaces(uint32_t a, uint32_t b, uint32_t* out) const {
   size_t n = 0;
-  for (uint32_t f : vertexFaces_[a]) {
+  for (uint32_t f : facesOf(a)) {
     const auto& t = tris_[f];
     if (t[0] == b || t[1] == b || t[2] == b) {
       if (n < 3) out[n] = f;
@@ -425,14 +537,14 @@ bool Simplifier::isFeatureEdge(uint32_t a, uint32_t b) const {
   return false;
 }
 
-int Simplifier::countFeatureEdges(uint32_t x) {
+int Simplifier::countFeatureEdges(uint32_t x) const {
   // Spokes (neighbour, face); an edge is a feature unless its neighbour appears in exactly two
   // faces that agree on material and UVs.
   uint32_t other[128], face[128];
-  const size_t faces = vertexFaces_[x].size();
+  const size_t faces = valence_[x];
   if (2 * faces > 128) return 3;  // a hub this large stays put
   size_t n = 0;
-  for (uint32_t f : vertexFaces_[x]) {
+  for (uint32_t f : facesOf(x)) {
     const auto& t = tris_[f];
     const int k = t[0] == x ? 0 : (t[1] == x ? 1 : 2);
     other[n] = t[(k + 1) % 3], face[n++] = f;
@@ -467,7 +579,7 @@ int Simplifier::countFeatureEdges(uint32_t x) {
 size_t Simplifier::gatherFan(uint32_t x, const Collapse* virt, const uint32_t* removedFaces, size_t removedCount) {
   size_t n = 0;
   auto addFaces = [&](uint32_t v) {
-    for (uint32_t f : vertexFaces_[v]) {
+    for (uint32_t f : facesOf(v)) {
       if (virt) {
         bool removed = false;
         for (size_t i = 0; i < removedCount; ++i) removed |= removedFaces[i] == f;
@@ -500,7 +612,7 @@ double Simplifier::ddemTerms(const Collapse& c, const uint32_t* removedFaces, si
   // an interior collapse.
   double tangent = 0;
   auto accumulate = [&](uint32_t v, bool skipShared) {
-    for (uint32_t f : vertexFaces_[v]) {
+    for (uint32_t f : facesOf(v)) {
       const auto& t = tris_[f];
       if (skipShared && (t[0] == c.remove || t[1] == c.remove || t[2] == c.remove)) continue;
       bool removed = false;
@@ -528,7 +640,7 @@ double Simplifier::ddemTerms(const Collapse& c, const uint32_t* removedFaces, si
   stamp_[c.remove] = s;
   stamp_[c.keep] = s;
   auto ring = [&](uint32_t v) {
-    for (uint32_t f : vertexFaces_[v]) {
+    for (uint32_t f : facesOf(v)) {
       for (uint32_t w : tris_[f]) {
         if (stamp_[w] == s) continue;
         stamp_[w] = s;
@@ -598,10 +710,11 @@ Collapse Simplifier::evaluate(uint32_t a, uint32_t b) {
   return result;
 }
 
-bool Simplifier::legal(const Collapse& c, SimplifyStats& stats) {
+bool Simplifier::legal(const Collapse& c, SimplifyStats& stats, size_t* removedFaces) {
   const uint32_t r = c.remove, k = c.keep;
   uint32_t shared[3];
   const size_t sharedCount = edgeFaces(r, k, shared);
+  *removedFaces = sharedCount;
   if (sharedCount < 1 || sharedCount > 2) return ++stats.refusedTopology, false;
   // Link condition: the common neighbours are exactly the opposite vertices of the edge's faces.
   uint32_t opposite[2] = {kNone, kNone};
@@ -612,12 +725,12 @@ bool Simplifier::legal(const Collapse& c, SimplifyStats& stats) {
   }
   if (sharedCount == 2 && opposite[0] == opposite[1]) return ++stats.refusedTopology, false;
   const uint32_t s1 = ++stampCounter_;
-  for (uint32_t f : vertexFaces_[r]) {
+  for (uint32_t f : facesOf(r)) {
     for (uint32_t w : tris_[f]) stamp_[w] = s1;
   }
   const uint32_t s2 = ++stampCounter_;
   size_t common = 0;
-  for (uint32_t f : vertexFaces_[k]) {
+  for (uint32_t f : facesOf(k)) {
     for (uint32_t w : tris_[f]) {
       if (w == r || w == k || stamp_[w] != s1) continue;
       stamp_[w] = s2;
@@ -626,11 +739,11 @@ bool Simplifier::legal(const Collapse& c, SimplifyStats& stats) {
   }
   if (common != sharedCount) return ++stats.refusedTopology, false;
   // A tetrahedron (or a lone triangle / pair) would collapse to nothing or to a doubled face.
-  if (sharedCount == 2 && vertexFaces_[r].size() == 3 && vertexFaces_[k].size() == 3) return ++stats.refusedTopology, false;
-  if (vertexFaces_[r].size() + vertexFaces_[k].size() <= 2 * sharedCount) return ++stats.refusedTopology, false;
+  if (sharedCount == 2 && valence_[r] == 3 && valence_[k] == 3) return ++stats.refusedTopology, false;
+  if (valence_[r] + valence_[k] <= 2 * sharedCount) return ++stats.refusedTopology, false;
   // Per-corner UVs: every surviving corner of `remove` must map to a UV of `keep` on its side.
   if (!cornerUvs_.empty() && c.atKeep) {
-    for (uint32_t f : vertexFaces_[r]) {
+    for (uint32_t f : facesOf(r)) {
       if (f == shared[0] || (sharedCount == 2 && f == shared[1])) continue;
       const uint32_t uvR = cornerUvs_[cornerOf(f, r)];
       bool found = false;
@@ -644,7 +757,7 @@ bool Simplifier::legal(const Collapse& c, SimplifyStats& stats) {
   }
   // Geometry: no flipped normals, no new needles.
   auto checkFaces = [&](uint32_t v) -> int {
-    for (uint32_t f : vertexFaces_[v]) {
+    for (uint32_t f : facesOf(v)) {
       const auto& t = tris_[f];
       if (t[0] == (v == r ? k : r) || t[1] == (v == r ? k : r) || t[2] == (v == r ? k : r)) continue;
       Vec3d p[3], q[3];
@@ -683,13 +796,9 @@ void Simplifier::apply(const Collapse& c) {
     const uint32_t f = shared[i];
     faceRemoved_[f] = true;
     --faceCount_;
-    for (uint32_t w : tris_[f]) {
-      auto& list = vertexFaces_[w];
-      auto it = std::find(list.begin(), list.end(), f);
-      if (it != list.end()) *it = list.back(), list.pop_back();
-    }
+    for (uint32_t j = 0; j < 3; ++j) unlinkCorner(tris_[f][j], 3 * f + j);
   }
-  for (uint32_t f : vertexFaces_[r]) {
+  for (uint32_t f : facesOf(r)) {
     const uint32_t corner = cornerOf(f, r);
     tris_[f][corner - 3 * f] = k;
     if (!cornerUvs_.empty() && c.atKeep) {
@@ -700,11 +809,18 @@ void Simplifier::apply(const Collapse& c) {
         }
       }
     }
-    vertexFaces_[k].push_back(f);
   }
-  vertexFaces_[r].clear();
-  vertexFaces_[r].shrink_to_fit();
-  vertexAlive_[r] = false;
+  // Splice r's corners in front of k's.
+  if (firstCorner_[r] != kNone) {
+    uint32_t last = firstCorner_[r];
+    while (nextCorner_[last] != kNone) last = nextCorner_[last];
+    nextCorner_[last] = firstCorner_[k];
+    firstCorner_[k] = firstCorner_[r];
+  }
+  valence_[k] += valence_[r];
+  firstCorner_[r] = kNone;
+  valence_[r] = 0;
+  versions_[r] = kNone;
   positions_[k] = c.position;
   quadrics_[k] += quadrics_[r];
   const float t = float(c.t);
@@ -718,7 +834,7 @@ void Simplifier::apply(const Collapse& c) {
     const Vec2f a = uvValues_[uvFrom[0]], b = uvValues_[uvTo[0]];
     const uint32_t index = uint32_t(uvValues_.size());
     uvValues_.push_back({a.x * (1.0f - t) + b.x * t, a.y * (1.0f - t) + b.y * t});
-    for (uint32_t f : vertexFaces_[k]) cornerUvs_[cornerOf(f, k)] = index;
+    for (uint32_t f : facesOf(k)) cornerUvs_[cornerOf(f, k)] = index;
   }
   ++versions_[k];
   ++collapses_;
@@ -729,7 +845,7 @@ void Simplifier::apply(const Collapse& c) {
   std::vector<uint32_t>& ring = ringScratch_;
   ring.clear();
   ring.push_back(k);
-  for (uint32_t f : vertexFaces_[k]) {
+  for (uint32_t f : facesOf(k)) {
     for (uint32_t w : tris_[f]) {
       if (stamp_[w] != s) stamp_[w] = s, ring.push_back(w);
     }
@@ -740,49 +856,161 @@ void Simplifier::apply(const Collapse& c) {
   // around boundaries and seams.
   const bool nearFeature = c.featureCollapse;
   for (uint32_t w : ring) {
-    if (nearFeature) featureCount_[w] = uint8_t(std::min(countFeatureEdges(w), 255));
+    if (nearFeature && w != k) {
+      const uint8_t count = uint8_t(std::min(countFeatureEdges(w), 255));
+      if (count != featureCount_[w]) {  // its collapses follow other rules now: re-cost them
+        featureCount_[w] = count;
+        ++versions_[w];
+      }
+    } else if (nearFeature) {
+      featureCount_[w] = uint8_t(std::min(countFeatureEdges(w), 255));
+    }
     if (curvatureOn_) {
       const size_t n = gatherFan(w, nullptr, nullptr, 0);
       curvature_[w] = fanIntegralCurvature(w, fan_.data(), n);
     }
   }
-  for (size_t i = 1; i < ring.size(); ++i) {
-    const Collapse e = evaluate(k, ring[i]);
-    if (e.legal) {
-      heap_.push_back({e.cost, k, ring[i], versions_[k], versions_[ring[i]]});
-      std::push_heap(heap_.begin(), heap_.end());
+  // The new vertex's edges were costed before it existed (its version is bumped, so their
+  // entries are stale): the greedy schedule pushes them anew, the passes re-cost them next pass.
+  if (greedy_) {
+    for (size_t i = 1; i < ring.size(); ++i) {
+      const Collapse e = evaluate(k, ring[i]);
+      if (e.legal) pushCandidate(e, k, ring[i]);
     }
   }
 }
 
-void Simplifier::compactHeap() {
-  auto stale = [&](const HeapEntry& e) { return !current(e); };
-  heap_.erase(std::remove_if(heap_.begin(), heap_.end(), stale), heap_.end());
-  std::make_heap(heap_.begin(), heap_.end());
-  compactAt_ = heap_.size() + heap_.size() / 16 + 1024;
+void Simplifier::unlinkCorner(uint32_t v, uint32_t corner) {
+  uint32_t* link = &firstCorner_[v];
+  while (*link != kNone && *link != corner) link = &nextCorner_[*link];
+  if (*link == corner) *link = nextCorner_[corner], --valence_[v];
 }
 
-void Simplifier::fillHeap() {
-  heap_.clear();
-  for (uint32_t f = 0; f < tris_.size(); ++f) {
-    if (faceRemoved_[f]) continue;
-    for (int j = 0; j < 3; ++j) {
-      const uint32_t a = tris_[f][j], b = tris_[f][(j + 1) % 3];
-      if (a > b) {
-        // Pushed from the twin face unless this is a boundary edge.
-        bool twin = false;
-        for (uint32_t g : vertexFaces_[a]) {
-          const auto& t = tris_[g];
-          for (int i = 0; i < 3; ++i) twin |= t[i] == b && t[(i + 1) % 3] == a;
+void Simplifier::collectCandidates(bool sorted) {
+  candidates_.clear();
+  // Every edge once: from the face where it runs a → b with a < b, or from its only face. QEM
+  // costs depend on nothing a collapse writes, so they are evaluated in parallel, in fixed face
+  // blocks concatenated in order (the heap, and so the result, is the same for any thread count).
+  auto collect = [&](uint32_t begin, uint32_t end, std::vector<HeapEntry>& out) {
+    for (uint32_t f = begin; f < end; ++f) {
+      if (faceRemoved_[f]) continue;
+      for (int j = 0; j < 3; ++j) {
+        const uint32_t a = tris_[f][j], b = tris_[f][(j + 1) % 3];
+        if (a > b) {
+          bool twin = false;
+          for (uint32_t g : facesOf(a)) {
+            const auto& t = tris_[g];
+            for (int i = 0; i < 3; ++i) twin |= t[i] == b && t[(i + 1) % 3] == a;
+          }
+          if (twin) continue;
         }
-        if (twin) continue;
+        const Collapse e = evaluate(a, b);
+        if (e.legal) out.push_back(entryFor(e, a, b));
       }
-      const Collapse e = evaluate(a, b);
-      if (e.legal) heap_.push_back({e.cost, a, b, versions_[a], versions_[b]});
     }
+  };
+  const uint32_t faces = uint32_t(tris_.size());
+  if (ddem_ || faces < 65536) {
+    collect(0, faces, candidates_);
+  } else {
+    constexpr uint32_t kBlocks = 64;
+    std::vector<std::vector<HeapEntry>>& blocks = candidateBlocks_;  // kept: their pages stay mapped
+    blocks.resize(kBlocks);
+    for (auto& b : blocks) b.clear();
+    tbb::parallel_for(uint32_t(0), kBlocks, [&](uint32_t i) {
+      collect(uint32_t(uint64_t(faces) * i / kBlocks), uint32_t(uint64_t(faces) * (i + 1) / kBlocks), blocks[i]);
+    });
+    size_t total = 0;
+    for (const auto& b : blocks) total += b.size();
+    candidates_.reserve(total);
+    for (const auto& b : blocks) candidates_.insert(candidates_.end(), b.begin(), b.end());
   }
-  std::make_heap(heap_.begin(), heap_.end());
-  compactAt_ = heap_.size() + heap_.size() / 16 + 1024;
+  // Ties in cost go by vertex ids, so the order (and the result) is the same for any thread count.
+  if (sorted) tbb::parallel_sort(candidates_.begin(), candidates_.end(), cheaperCandidate);
+}
+
+// Takes collapse c if it is legal and does not overshoot the target; false otherwise.
+bool Simplifier::take(const Collapse& c, size_t target, SimplifyStats& stats) {
+  size_t removedFaces = 0;
+  if (!legal(c, stats, &removedFaces) || faceCount_ < target + removedFaces) return false;
+  apply(c);
+  stats.maxCost = std::max(stats.maxCost, relativeError(c));
+  return true;
+}
+
+// QEM: a collapse's cost depends only on its endpoints, so collapses are taken in passes over
+// all edges sorted by cost (as meshoptimizer does): in one pass, an edge whose endpoint went or
+// moved is left for the next, so each cost taken is exact; the order within a pass is that of
+// costs at its start. This pass takes the cheapest collapses up to 1.5 × the cost of the one that
+// would reach the target if all before it succeeded; once one is taken, that bound holds.
+void Simplifier::runPasses(size_t target, double maxError, SimplifyStats& stats) {
+  while (faceCount_ > target) {
+    collectCandidates(true);
+    if (candidates_.empty()) return;
+    const size_t goal = std::min(candidates_.size() - 1, (faceCount_ - target) / 2);
+    const float bound = 1.5f * candidates_[goal].cost;
+    const size_t before = collapses_;
+    for (const HeapEntry& entry : candidates_) {
+      if (faceCount_ <= target) break;
+      if (entry.cost > bound && collapses_ > before) break;
+      if (!current(entry)) continue;  // an endpoint went or moved in this pass
+      const Collapse c = evaluate(entry.a, entry.b);
+      if (!c.legal) continue;
+      if (relativeError(c) > maxError) return;
+      take(c, target, stats);
+    }
+    if (collapses_ == before) return;
+  }
+}
+
+// DDEM: a collapse's cost also depends on the faces around its edge, which every collapse
+// nearby changes, so collapses are taken strictly cheapest first from a heap, and each collapse
+// pushes its new vertex's edges with their new costs. Entries are invalidated lazily (versions);
+// one whose cell changed since it was pushed goes back in at its new cost. When the heap runs
+// dry before the target, it is refilled once per round from all remaining edges (collapses
+// refused earlier may have become legal).
+void Simplifier::runGreedy(size_t target, double maxError, SimplifyStats& stats) {
+  greedy_ = true;
+  size_t collapsesAtFill = 0;
+  bool first = true;
+  while (faceCount_ > target) {
+    if (candidates_.empty()) {
+      if (!first && collapses_ == collapsesAtFill) return;
+      first = false;
+      collapsesAtFill = collapses_;
+      collectCandidates(false);
+      std::make_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+      compactAt_ = candidates_.size() + candidates_.size() / 16 + 1024;
+      if (candidates_.empty()) return;
+    }
+    // Every collapse leaves its endpoints' entries stale; once the heap exceeds 2 entries per
+    // face (a closed mesh has 1.5 edges per face) they go in one linear pass rather than being
+    // popped one by one; compactAt_ (the last compacted size + 1/16) keeps that amortised O(1)
+    // per push where most entries are live, e.g. on meshes with many boundary edges.
+    if (candidates_.size() > std::max(2 * faceCount_, compactAt_)) {
+      candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(), [&](const HeapEntry& e) { return !current(e); }),
+                        candidates_.end());
+      std::make_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+      compactAt_ = candidates_.size() + candidates_.size() / 16 + 1024;
+    }
+    std::pop_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+    const HeapEntry entry = candidates_.back();
+    candidates_.pop_back();
+    if (!current(entry)) continue;
+    const Collapse c = evaluate(entry.a, entry.b);
+    if (!c.legal) continue;
+    if (float(c.cost) > entry.cost * (1.0f + 1e-6f) + float(kCostNoise * diagonal_ * diagonal_)) {
+      pushCandidate(c, entry.a, entry.b);
+      continue;
+    }
+    if (relativeError(c) > maxError) return;
+    take(c, target, stats);
+  }
+}
+
+void Simplifier::pushCandidate(const Collapse& c, uint32_t a, uint32_t b) {
+  candidates_.push_back(entryFor(c, a, b));
+  std::push_heap(candidates_.begin(), candidates_.end(), laterCandidate);
 }
 
 PolygonMesh Simplifier::run(SimplifyStats& stats) {
@@ -793,41 +1021,10 @@ PolygonMesh Simplifier::run(SimplifyStats& stats) {
   if (!std::isnan(options_.maxError)) maxError = options_.maxError;
 
   stats.facesIn = facesIn_;
-  size_t collapsesAtFill = 0;
-  bool first = true;
-  while (faceCount_ > target) {
-    if (heap_.empty()) {
-      if (!first && collapses_ == collapsesAtFill) break;
-      first = false;
-      collapsesAtFill = collapses_;
-      fillHeap();
-      if (heap_.empty()) break;
-    }
-    // Every collapse leaves the entries of its endpoints stale; sifting past them dominated the
-    // run time, so once the heap exceeds 2 entries per face (a closed mesh has 1.5 edges per
-    // face) they go in one linear pass instead of being popped one by one. compactAt_ (the last
-    // compacted size + 1/16) keeps that amortised O(1) per push where most entries are live,
-    // e.g. on meshes with many boundary edges.
-    if (heap_.size() > std::max(2 * faceCount_, compactAt_)) compactHeap();
-    std::pop_heap(heap_.begin(), heap_.end());
-    const HeapEntry entry = heap_.back();
-    heap_.pop_back();
-    if (!current(entry)) continue;
-    const Collapse c = evaluate(entry.a, entry.b);
-    if (!c.legal) continue;
-    if (c.cost > entry.cost * (1.0 + 1e-9) + kCostNoise * diagonal_ * diagonal_) {
-      // DDEM: the edge's cell (its T and C) changed since the entry was pushed.
-      heap_.push_back({c.cost, entry.a, entry.b, entry.versionA, entry.versionB});
-      std::push_heap(heap_.begin(), heap_.end());
-      continue;
-    }
-    const double error = relativeError(c);
-    if (error > maxError) break;
-    uint32_t shared[3];
-    if (faceCount_ < target + std::min<size_t>(edgeFaces(c.remove, c.keep, shared), 2)) continue;  // would overshoot
-    if (!legal(c, stats)) continue;
-    apply(c);
-    stats.maxCost = std::max(stats.maxCost, error);
+  if (ddem_) {
+    runGreedy(target, maxError, stats);
+  } else {
+    runPasses(target, maxError, stats);
   }
   stats.collapses = collapses_;
   stats.facesOut = faceCount_;
