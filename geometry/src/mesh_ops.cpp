@@ -266,6 +266,7 @@ TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
 
   // Map each face corner to an output vertex.
   std::vector<uint32_t> cornerVertex(mesh.faceIndices.size());
+  std::vector<uint32_t> sourceVertex;  // split: the mesh vertex of each output vertex
   if (!splitCorners) {
     out.positions = mesh.positions;
     if (hasNormals) out.normals = mesh.normals.values;
@@ -281,6 +282,7 @@ TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
       auto [it, inserted] = vertexOf.try_emplace(CornerKey{p, n, t}, uint32_t(out.positions.size()));
       if (inserted) {
         out.positions.push_back(mesh.positions[p]);
+        sourceVertex.push_back(p);
         if (hasNormals) out.normals.push_back(mesh.normals.values[n]);
         if (hasUVs) out.uvs.push_back(mesh.uvs.values[t]);
       }
@@ -290,6 +292,17 @@ TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
   for (Vec3f& n : out.normals) {
     const float l = length(n);
     n = l > 0 ? n / l : Vec3f(0, 0, 1);
+  }
+  out.vertexAttributes = mesh.vertexAttributes;
+  if (splitCorners) {
+    for (VertexAttribute& a : out.vertexAttributes) {
+      const size_t k = size_t(a.components);
+      std::vector<float> values(k * sourceVertex.size());
+      for (size_t v = 0; v < sourceVertex.size(); ++v) {
+        for (size_t c = 0; c < k; ++c) values[k * v + c] = a.values[k * sourceVertex[v] + c];
+      }
+      a.values = std::move(values);
+    }
   }
 
   out.triangles.reserve(mesh.faceIndices.size());

@@ -30,6 +30,7 @@ using geri::PolygonMesh;
 using geri::RuntimeError;
 using geri::Vec2f;
 using geri::Vec3f;
+using geri::VertexAttribute;
 
 using geri::test::ScratchDir;
 
@@ -248,9 +249,9 @@ TEST_CASE("PLY splits vertices where per-corner attributes differ and keeps poly
   }
 }
 
-TEST_CASE("PLY extra per-vertex scalars are named in the header and hold their values") {
+TEST_CASE("PLY vertex attributes are named in the header and hold their values") {
   ScratchDir dir;
-  for (const PolygonMesh& mesh : {mixedCube(), mixedCubePerCorner()}) {
+  for (PolygonMesh mesh : {mixedCube(), mixedCubePerCorner()}) {
     for (bool binary : {true, false}) {
       CAPTURE(binary);
       std::vector<float> mean, gauss;
@@ -258,16 +259,18 @@ TEST_CASE("PLY extra per-vertex scalars are named in the header and hold their v
         mean.push_back(float(v) * 0.125f - 1.0f / 3.0f);
         gauss.push_back(std::ldexp(1.0f + float(v), -30));
       }
-      const std::vector<std::pair<std::string, const std::vector<float>*>> extras = {{"curvature:mean", &mean},
-                                                                                    {"curvature:gauss", &gauss}};
+      std::vector<float> direction;
+      for (size_t v = 0; v < mesh.positions.size(); ++v) direction.insert(direction.end(), {float(v), 0.5f, -float(v)});
+      mesh.vertexAttributes = {{"curvature:mean", 1, mean}, {"curvature:gauss", 1, gauss}, {"dir", 3, direction}};
       MeshWriteOptions options;
       options.binary = binary;
-      options.extraVertexScalars = &extras;
       const std::string path = dir.path("fields.ply");
       geri::writeMesh(mesh, path, options);
 
       const PlyVertices ply = parsePlyVertices(path);
-      CHECK(ply.header.find("property float curvature:mean\nproperty float curvature:gauss\n") != std::string::npos);
+      CHECK(ply.header.find("property float curvature:mean\nproperty float curvature:gauss\nproperty float dir_x\n"
+                            "property float dir_y\nproperty float dir_z\n") != std::string::npos);
+      const size_t dx = columnOf(ply, "dir_x"), dz = columnOf(ply, "dir_z");
       const size_t x = columnOf(ply, "x"), y = columnOf(ply, "y"), z = columnOf(ply, "z");
       const size_t m = columnOf(ply, "curvature:mean"), g = columnOf(ply, "curvature:gauss");
       // Each written vertex carries the scalars of the mesh vertex at its position (split
@@ -280,9 +283,13 @@ TEST_CASE("PLY extra per-vertex scalars are named in the header and hold their v
         REQUIRE(source < mesh.positions.size());
         CHECK(ply.columns[m][w] == mean[source]);
         CHECK(ply.columns[g][w] == gauss[source]);
+        CHECK(ply.columns[dx][w] == float(source));
+        CHECK(ply.columns[dz][w] == -float(source));
       }
       // readMesh still reads the file (it steps over unknown properties).
-      checkSameCorners(mesh, geri::readMesh(path));
+      PolygonMesh plain = mesh;
+      plain.vertexAttributes.clear();
+      checkSameCorners(plain, geri::readMesh(path));
     }
   }
 }
@@ -369,9 +376,11 @@ TEST_CASE("a failing write throws RuntimeError naming the path and leaves nothin
 TEST_CASE("bad requests are InputErrors naming the path") {
   ScratchDir dir;
   const PolygonMesh mesh = mixedCube();
-  const auto messageOf = [&](const std::string& path, const MeshWriteOptions& options) -> std::string {
+  const auto messageOf = [&](const std::string& path, const std::vector<VertexAttribute>& attributes) -> std::string {
     try {
-      geri::writeMesh(mesh, path, options);
+      PolygonMesh withAttributes = mesh;
+      withAttributes.vertexAttributes = attributes;
+      geri::writeMesh(withAttributes, path);
     } catch (const InputError& e) {
       return e.what();
     }
@@ -382,17 +391,18 @@ TEST_CASE("bad requests are InputErrors naming the path") {
   CHECK(messageOf(stl, {}).find("'.stl'") != std::string::npos);
   CHECK(messageOf(dir.path("mesh"), {}).find("no extension") != std::string::npos);
 
-  std::vector<float> values(mesh.positions.size(), 1.0f), short_(3, 1.0f);
-  using Extras = std::vector<std::pair<std::string, const std::vector<float>*>>;
-  const Extras good = {{"k", &values}};
-  MeshWriteOptions options;
-  options.extraVertexScalars = &good;
-  CHECK(messageOf(dir.path("mesh.obj"), options).find("only be written to PLY") != std::string::npos);
-  CHECK(messageOf(dir.path("mesh.off"), options).find("only be written to PLY") != std::string::npos);
-  for (const Extras& bad : {Extras{{"k", &short_}}, Extras{{"", &values}}, Extras{{"two words", &values}},
-                            Extras{{"x", &values}}, Extras{{"k", &values}, {"k", &values}}, Extras{{"k", nullptr}}}) {
-    options.extraVertexScalars = &bad;
-    CHECK(messageOf(dir.path("mesh.ply"), options).find("extra vertex scalar") != std::string::npos);
+  const std::vector<float> values(mesh.positions.size(), 1.0f), short_(3, 1.0f);
+  using Attributes = std::vector<VertexAttribute>;
+  const Attributes good = {{"k", 1, values}};
+  CHECK(messageOf(dir.path("mesh.obj"), good).find("only be written to PLY") != std::string::npos);
+  CHECK(messageOf(dir.path("mesh.off"), good).find("only be written to PLY") != std::string::npos);
+  for (const Attributes& bad : {Attributes{{"k", 1, short_}}, Attributes{{"", 1, values}}, Attributes{{"two words", 1, values}},
+                                Attributes{{"x", 1, values}}, Attributes{{"k", 1, values}, {"k", 1, values}},
+                                Attributes{{"k", 2, values}}}) {
+    CAPTURE(bad.front().name);
+    const std::string message = messageOf(dir.path("mesh.ply"), bad);
+    CHECK(message.find("attribute") != std::string::npos);
+    CHECK(message.find(dir.path("mesh.ply")) != std::string::npos);
   }
   PolygonMesh broken = mesh;
   broken.faceIndices[2] = 99;

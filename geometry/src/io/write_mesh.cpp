@@ -180,7 +180,7 @@ void checkExtraScalars(const PolygonMesh& mesh, const ExtraScalars& extras, cons
   static const char* const kReserved[] = {"x", "y", "z", "nx", "ny", "nz", "u", "v"};
   for (size_t i = 0; i < extras.size(); ++i) {
     const std::string& name = extras[i].first;
-    const std::string element = "extra vertex scalar " + std::to_string(i) + " '" + name + "'";
+    const std::string element = "vertex attribute '" + name + "'";
     if (name.empty()) failInput(path, element, "name is empty; expected a PLY property name");
     for (char c : name)
       if (static_cast<unsigned char>(c) <= ' ' || c == 127)
@@ -458,10 +458,28 @@ void writeMesh(const PolygonMesh& mesh, const std::string& path, const MeshWrite
                            : "unsupported extension '" + ext + "' for writing a mesh") +
                   "; expected one of .obj, .ply, .off (case-insensitive)");
 
-  static const ExtraScalars kNoExtras;
-  const ExtraScalars& extras = options.extraVertexScalars ? *options.extraVertexScalars : kNoExtras;
-  if (!extras.empty() && format != Format::Ply)
-    failInput(path, "", "extra per-vertex scalars can only be written to PLY; this is " + ext);
+  if (!mesh.vertexAttributes.empty() && format != Format::Ply)
+    failInput(path, "", "per-vertex attributes (" + mesh.vertexAttributes.front().name +
+                            ", ...) can only be written to PLY; this is " + ext);
+  // Each attribute component becomes one float property.
+  std::vector<std::vector<float>> columns;
+  ExtraScalars extras;
+  for (const VertexAttribute& a : mesh.vertexAttributes) {
+    if (a.components != 1 && a.components != 3)
+      failInput(path, "", "attribute " + a.name + " has " + std::to_string(a.components) + " components; expected 1 or 3");
+    if (a.values.size() != size_t(a.components) * mesh.positions.size())
+      failInput(path, "", "attribute " + a.name + " has " + std::to_string(a.values.size()) + " values; expected " +
+                              std::to_string(size_t(a.components) * mesh.positions.size()));
+    for (int c = 0; c < a.components; ++c) {
+      std::vector<float>& column = columns.emplace_back(mesh.positions.size());
+      for (size_t v = 0; v < column.size(); ++v) column[v] = a.values[size_t(a.components) * v + c];
+    }
+  }
+  size_t column = 0;
+  for (const VertexAttribute& a : mesh.vertexAttributes) {
+    static const char* const kSuffix[3] = {"_x", "_y", "_z"};
+    for (int c = 0; c < a.components; ++c) extras.push_back({a.components == 1 ? a.name : a.name + kSuffix[c], &columns[column++]});
+  }
   checkMeshIndices(mesh, path);
   checkExtraScalars(mesh, extras, path);
 

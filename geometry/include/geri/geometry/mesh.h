@@ -33,6 +33,15 @@ struct MeshMaterial {
   Vec3f emission{0.0f};
 };
 
+// A named per-vertex field (curvature and the like): `components` floats per vertex (1 for a
+// scalar, 3 for a vector), so values.size() == components × positions.size(). Operations that
+// move or merge vertices (subdivide, simplify) drop them; compute them last.
+struct VertexAttribute {
+  std::string name;
+  int components = 1;
+  std::vector<float> values;
+};
+
 struct PolygonMesh {
   std::vector<Vec3f> positions;
   std::vector<uint32_t> faceSizes;    // number of corners of each face
@@ -41,6 +50,7 @@ struct PolygonMesh {
   CornerAttribute<Vec2f> uvs;
   std::vector<int32_t> faceMaterials;  // empty, or one per face: index into `materials`, -1 for none
   std::vector<MeshMaterial> materials;
+  std::vector<VertexAttribute> vertexAttributes;
 
   size_t faceCount() const { return faceSizes.size(); }
   size_t cornerCount() const { return faceIndices.size(); }
@@ -53,6 +63,7 @@ struct TriangleMesh {
   std::vector<Vec2f> uvs;      // empty or one per vertex
   std::vector<uint32_t> triangles;        // 3 indices per triangle
   std::vector<int32_t> triangleMaterials;  // empty or one per triangle (index into the mesh's materials, -1 none)
+  std::vector<VertexAttribute> vertexAttributes;  // per (split) vertex, as in PolygonMesh
 
   size_t triangleCount() const { return triangles.size() / 3; }
 };

@@ -13,25 +13,21 @@ namespace geri {
 struct MeshWriteOptions {
   // PLY only: binary little-endian (true) or ASCII (false). The other formats are always text.
   bool binary = true;
-  // PLY only: extra per-vertex float properties (e.g. curvature fields), written after the
-  // standard ones as `property float <name>`, one value per mesh vertex. Names must be PLY
-  // identifiers (no white space) and unique; null or empty for none. Passing any for OBJ or OFF
-  // is an error, since those formats cannot store them.
-  const std::vector<std::pair<std::string, const std::vector<float>*>>* extraVertexScalars = nullptr;
 };
 
 // Writes `mesh` to `path`, choosing the format by its extension (case-insensitive):
 // - .obj: v, vt, vn and f v/vt/vn lines; per-vertex and per-corner attributes both kept as
 //   they are (OBJ indexes attributes per corner). Materials are not written (no MTL).
-// - .ply: vertex x y z, then nx ny nz and u v when the mesh has them, then the extra scalars;
+// - .ply: vertex x y z, then nx ny nz and u v when the mesh has them, then the mesh's vertex
+//   attributes as `property float <name>` (vectors as <name>_x, <name>_y, <name>_z);
 //   faces as a vertex_indices list. PLY has no per-corner attributes, so when normals or UVs are
 //   per corner, vertices are split where corners disagree (as toTriangleMesh() does); polygons
 //   stay polygons.
 // - .off: positions and faces only.
 // The file is written to a temporary file in the same folder and renamed into place, so `path`
 // never holds partial output; missing parent folders are created. Throws InputError (naming
-// `path`) for an unknown extension, a mesh that fails checkMeshIndices(), or unusable extra
-// scalars; RuntimeError naming `path` when the file cannot be created or written.
+// `path`) for an unknown extension, a mesh that fails checkMeshIndices(), vertex attributes
+// for OBJ or OFF (which cannot store them), or attributes with unusable names or sizes; RuntimeError naming `path` when the file cannot be created or written.
 void writeMesh(const PolygonMesh& mesh, const std::string& path, const MeshWriteOptions& options = {});
 
 }  // namespace geri
