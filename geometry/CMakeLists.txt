@@ -15,6 +15,10 @@ add_library(geri_geometry STATIC
   src/simplify.cpp
   src/surface_compare.cpp
   src/curvature.cpp
+  src/curvature_mesh.cpp
+  src/curvature_tensor.cpp
+  src/curvature_fit.cpp
+  src/curvature_affine.cpp
 )
 target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb)

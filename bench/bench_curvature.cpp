@@ -1,0 +1,243 @@
+// Accuracy and speed of geri::estimateCurvature on analytic surfaces (sphere, torus R = 1 r = 0.4,
+// ellipsoid (1, 0.7, 0.4), paraboloid z = (x² + y²)/2), regular, jittered and irregular
+// (jittered + Delaunay flips), from 1k to 256k vertices.
+//
+// Error: mean over the measured vertices of |est − exact| / max(|exact|, 0.1), for H and K of
+//   one-ring  cotangent H and angle-defect K (the discrete set)
+//   tensor    (k1 + k2)/2 and k1·k2 of the Rusinkiewicz estimator
+//   fit1/fit2 the same of the height-function fit over 1 and 2 rings
+// Time: seconds per million vertices of the whole estimateCurvature call with only that set
+// switched on, best of a few repeats, on 1 and on 2 threads (tbb::global_control).
+// Affine: E_ξ = mean ‖ξ(A·M) − A·ξ(M)‖ / ‖A·ξ(M)‖ and E_Ka = mean |K_a(A·M) − K_a(M)| / |K_a(M)|
+// for equi-affine maps A of growing spectral radius, and the errors against the closed forms.
+//
+//   build/bin/bench_curvature [--sizes 1000,4000,16000,64000,256000] [--repeats K] [--no-timing]
+#include "../geometry/src/curvature_test_surfaces.h"
+#include "geri/geometry/curvature.h"
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace geri;
+using namespace geri::curvature_test;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Config {
+  const char* name;
+  CurvatureOptions options;
+};
+
+std::vector<Config> configs() {
+  CurvatureOptions oneRing;
+  oneRing.principal = false;
+  CurvatureOptions tensor;
+  tensor.discrete = false;
+  tensor.method = PrincipalCurvatureMethod::Tensor;
+  CurvatureOptions fit1;
+  fit1.discrete = false;
+  fit1.rings = 1;
+  CurvatureOptions fit2;
+  fit2.discrete = false;
+  fit2.rings = 2;
+  return {{"one-ring", oneRing}, {"tensor", tensor}, {"fit1", fit1}, {"fit2", fit2}};
+}
+
+struct Errors {
+  double mean = 0, gaussian = 0;
+  size_t counted = 0;
+};
+
+Errors errorsOf(const SurfaceMesh& mesh, const CurvatureField& field) {
+  Errors e;
+  const bool principal = !field.k1.empty();
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    if (!mesh.measured[v] || !field.valid[v]) continue;
+    const ExactCurvature exact = exactAt(mesh, v);
+    const double h = principal ? 0.5 * (field.k1[v] + field.k2[v]) : field.meanCurvature[v];
+    const double k = principal ? field.k1[v] * field.k2[v] : field.gaussianCurvature[v];
+    e.mean += relativeError(h, exact.mean());
+    e.gaussian += relativeError(k, exact.gaussian());
+    ++e.counted;
+  }
+  if (e.counted) {
+    e.mean /= double(e.counted);
+    e.gaussian /= double(e.counted);
+  }
+  return e;
+}
+
+double secondsPerMillion(const SurfaceMesh& mesh, const CurvatureOptions& options, int threads, int repeats) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    const CurvatureField field = estimateCurvature(mesh.positions, mesh.triangles, options);
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  return best * 1e6 / double(mesh.positions.size());
+}
+
+std::vector<int> parseSizes(const char* text) {
+  std::vector<int> sizes;
+  for (const char* p = text; *p;) {
+    sizes.push_back(std::atoi(p));
+    while (*p && *p != ',') ++p;
+    if (*p == ',') ++p;
+  }
+  return sizes;
+}
+
+// A rotation from a random unit quaternion.
+void randomRotation(Random& random, double m[9]) {
+  double q[4], n = 0;
+  for (double& c : q) {
+    c = 2 * random.uniform() - 1;
+    n += c * c;
+  }
+  n = std::sqrt(n);
+  const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  std::copy(r, r + 9, m);
+}
+
+// Symmetric A = Q·diag(σ, 1, 1/σ)·Qᵀ: det A = 1, spectral radius σ.
+void equiAffine(Random& random, double sigma, double a[9]) {
+  double q[9];
+  randomRotation(random, q);
+  const double d[3] = {sigma, 1, 1 / sigma};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      a[3 * i + j] = 0;
+      for (int k = 0; k < 3; ++k) a[3 * i + j] += q[3 * i + k] * d[k] * q[3 * j + k];
+    }
+}
+
+Vec3d apply(const double a[9], const Vec3d& p) {
+  return {a[0] * p.x + a[1] * p.y + a[2] * p.z, a[3] * p.x + a[4] * p.y + a[5] * p.z,
+          a[6] * p.x + a[7] * p.y + a[8] * p.z};
+}
+
+void affineReport(int vertices) {
+  CurvatureOptions options;
+  options.affine = true;
+  options.discrete = false;
+  std::printf("\nAffine structures at ~%d vertices (Fit, 2 rings): closed-form errors, then invariance\n", vertices);
+  std::printf("  %-10s %-10s %8s %10s %10s %10s\n", "surface", "layout", "valid", "err xi", "err Ha", "err Ka");
+  for (Surface s : {Surface::Sphere, Surface::Ellipsoid})
+    for (Layout layout : {Layout::Regular, Layout::Jittered, Layout::Irregular}) {
+      const SurfaceMesh mesh = makeSurfaceMesh(s, layout, vertices);
+      const CurvatureField field = estimateCurvature(mesh.positions, mesh.triangles, options);
+      const double abc = s == Surface::Sphere ? 1.0 : kEllipsoidAxes[0] * kEllipsoidAxes[1] * kEllipsoidAxes[2];
+      double ex = 0, eh = 0, ek = 0;
+      size_t n = 0;
+      for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        if (!field.valid[v]) continue;
+        const Vec3d exact = Vec3d(mesh.positions[v]) * (-1 / std::sqrt(abc));
+        ex += curvature_detail::length(Vec3d(field.affineNormal[v]) - exact) / curvature_detail::length(exact);
+        eh += std::abs(field.affineMeanCurvature[v] * std::sqrt(abc) - 1);
+        ek += std::abs(field.affineGaussianCurvature[v] * abc - 1);
+        ++n;
+      }
+      std::printf("  %-10s %-10s %7.1f%% %10.2e %10.2e %10.2e\n", surfaceName(s), layoutName(layout),
+                  100.0 * double(n) / double(mesh.positions.size()), ex / double(n), eh / double(n), ek / double(n));
+    }
+  std::printf("  %-10s %-10s %8s %10s %10s %10s\n", "surface", "layout", "sigma", "E_xi", "E_Ha", "E_Ka");
+  for (Surface s : {Surface::Sphere, Surface::Ellipsoid})
+    for (Layout layout : {Layout::Regular, Layout::Irregular}) {
+      const SurfaceMesh mesh = makeSurfaceMesh(s, layout, vertices);
+      const CurvatureField base = estimateCurvature(mesh.positions, mesh.triangles, options);
+      Random random(7);
+      for (double sigma : {1.5, 2.0, 4.0, 8.0}) {
+        double a[9];
+        equiAffine(random, sigma, a);
+        std::vector<Vec3f> mapped(mesh.positions.size());
+        for (size_t v = 0; v < mapped.size(); ++v) mapped[v] = curvature_detail::toVec3f(apply(a, Vec3d(mesh.positions[v])));
+        const CurvatureField moved = estimateCurvature(mapped, mesh.triangles, options);
+        double ex = 0, eh = 0, ek = 0;
+        size_t n = 0;
+        for (size_t v = 0; v < mapped.size(); ++v) {
+          if (!base.valid[v] || !moved.valid[v]) continue;
+          const Vec3d expected = apply(a, Vec3d(base.affineNormal[v]));
+          ex += curvature_detail::length(Vec3d(moved.affineNormal[v]) - expected) / curvature_detail::length(expected);
+          eh += std::abs(moved.affineMeanCurvature[v] - base.affineMeanCurvature[v]) / std::abs(base.affineMeanCurvature[v]);
+          ek += std::abs(moved.affineGaussianCurvature[v] - base.affineGaussianCurvature[v]) /
+                std::abs(base.affineGaussianCurvature[v]);
+          ++n;
+        }
+        std::printf("  %-10s %-10s %8.1f %10.2e %10.2e %10.2e\n", surfaceName(s), layoutName(layout), sigma,
+                    ex / double(n), eh / double(n), ek / double(n));
+      }
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes = {1000, 4000, 16000, 64000, 256000};
+  int repeats = 3;
+  bool timing = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) sizes = parseSizes(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-timing")) timing = false;
+    else {
+      std::fprintf(stderr, "usage: bench_curvature [--sizes N,N,...] [--repeats K] [--no-timing]\n");
+      return 2;
+    }
+  }
+  const std::vector<Config> sets = configs();
+  std::printf("Mean relative error |est - exact| / max(|exact|, 0.1) of H and K\n");
+  std::printf("%-10s %-9s %7s", "surface", "layout", "verts");
+  for (const Config& c : sets) std::printf(" | %9s H %9s K", c.name, "");
+  std::printf("\n");
+  struct TimingRow {
+    std::string label;
+    std::vector<double> one, two;
+  };
+  std::vector<TimingRow> timings;
+  for (Layout layout : {Layout::Regular, Layout::Jittered, Layout::Irregular})
+    for (Surface s : {Surface::Sphere, Surface::Torus, Surface::Ellipsoid, Surface::Paraboloid})
+      for (int size : sizes) {
+        const SurfaceMesh mesh = makeSurfaceMesh(s, layout, size);
+        std::printf("%-10s %-9s %7zu", surfaceName(s), layoutName(layout), mesh.positions.size());
+        TimingRow row;
+        row.label = std::string(surfaceName(s)) + " " + layoutName(layout) + " " + std::to_string(mesh.positions.size());
+        for (const Config& c : sets) {
+          const Errors e = errorsOf(mesh, estimateCurvature(mesh.positions, mesh.triangles, c.options));
+          std::printf(" | %11.2e %11.2e", e.mean, e.gaussian);
+          if (timing) {
+            // Small meshes repeat more, so every measurement covers at least ~0.1 s.
+            const int k = std::max(repeats, int(200000 / mesh.positions.size()));
+            row.one.push_back(secondsPerMillion(mesh, c.options, 1, k));
+            row.two.push_back(secondsPerMillion(mesh, c.options, 2, k));
+          }
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+        if (timing) timings.push_back(row);
+      }
+  if (timing) {
+    std::printf("\nSeconds per million vertices, 1 thread / 2 threads (whole estimateCurvature call)\n");
+    std::printf("%-32s", "mesh");
+    for (const Config& c : sets) std::printf(" | %8s 1T    2T", c.name);
+    std::printf(" | fit2/one-ring 1T\n");
+    for (const TimingRow& row : timings) {
+      std::printf("%-32s", row.label.c_str());
+      for (size_t i = 0; i < row.one.size(); ++i) std::printf(" | %8.3f %6.3f", row.one[i], row.two[i]);
+      std::printf(" | %6.2f\n", row.one[3] / row.one[0]);
+    }
+  }
+  affineReport(16000);
+  return 0;
+}

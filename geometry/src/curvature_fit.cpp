@@ -1,0 +1,197 @@
+// Principal curvatures from a least-squares height function over each vertex's neighbourhood.
+//
+// In a frame whose third axis is the vertex normal, the neighbours' offsets (u, v, h) are fitted by
+// h = a u² + b uv + c v² + d u + e v  (+ p u³ + q u²v + r uv² + s v³ where there are enough points),
+// interpolating the vertex itself; the normal is then re-estimated from the fit's gradient and
+// the fit repeated once. Curvatures come from the fitted graph's first and second fundamental
+// forms at the vertex, so a tilted frame (d, e ≠ 0) is accounted for rather than ignored.
+// The cubic terms are what keep the estimate converging on irregular meshes: without them the
+// neighbourhood's asymmetry aliases the surface's third-order terms into the second-order ones,
+// an O(h) error that does not fall with resolution (Goldfeather & Interrante 2004, "A novel
+// cubic-order algorithm for approximating principal direction vectors", make the same point).
+#include "curvature_internal.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace geri::curvature_detail {
+namespace {
+
+constexpr int kQuadricTerms = 5, kCubicTerms = 9;
+// Points beyond the vertex needed for each fit: the quadric's 5 unknowns, and for the cubic
+// enough redundancy that the fit is not merely interpolating (a regular 2-ring has 18).
+constexpr size_t kQuadricPoints = 5, kCubicPoints = 12;
+// The slope |∇h| (tan of the tilt between the first frame and the fitted normal) above which to refit.
+constexpr double kRefitSlope = 0.1;
+
+struct HeightFit {
+  double slopeU = 0, slopeV = 0;             // d, e
+  double curvatureUU = 0, curvatureUV = 0, curvatureVV = 0;  // h_uu, h_uv, h_vv (2a, b, 2c)
+};
+
+// Σ a_j b_j (c_j). One running sum: the moments' independent sums overlap in the processor anyway,
+// and measured faster than split sums on neighbourhoods of ~18 points.
+inline double columnDot(const double* a, const double* b, size_t count) {
+  double s0 = 0;
+  for (size_t j = 0; j < count; ++j) s0 += a[j] * b[j];
+  return s0;
+}
+inline double columnDot(const double* a, const double* b, const double* c, size_t count) {
+  double s0 = 0;
+  for (size_t j = 0; j < count; ++j) s0 += a[j] * b[j] * c[j];
+  return s0;
+}
+
+// Least squares over the neighbourhood in the frame (t1, t2, n) with the first `terms` of
+// u², uv, v², u, v, u³, u²v, uv², v³; false if the system is singular. `powers` is scratch.
+template <int terms>
+bool fitHeight(const CurvatureMesh& mesh, uint32_t vertex, const std::vector<uint32_t>& neighbours, const Vec3d& t1,
+               const Vec3d& t2, const Vec3d& n, std::vector<double>& powers, HeightFit& fit) {
+  // The normal matrix of a monomial basis holds only moments Σ u^p v^q (entry (i, k) is the moment
+  // of the product of terms i and k): 25 of degree 2 to 6 for the cubic rather than 45 distinct
+  // products, and 9 moments Σ h u^p v^q for the right side. Each is a dot product over the points
+  // of columns u^p and v^q, which vectorises.
+  constexpr int maxDegree = terms == kCubicTerms ? 6 : 4;
+  constexpr int exponentU[kCubicTerms] = {2, 1, 0, 1, 0, 3, 2, 1, 0};
+  constexpr int exponentV[kCubicTerms] = {0, 1, 2, 0, 1, 0, 1, 2, 3};
+  const size_t count = neighbours.size();
+  powers.resize((2 * (maxDegree + 1) + 1) * count);
+  double* powerU[maxDegree + 1];
+  double* powerV[maxDegree + 1];
+  for (int p = 0; p <= maxDegree; ++p) {
+    powerU[p] = powers.data() + size_t(p) * count;
+    powerV[p] = powers.data() + size_t(maxDegree + 1 + p) * count;
+  }
+  double* height = powers.data() + size_t(2 * (maxDegree + 1)) * count;
+  const Vec3d x = mesh.position(vertex);
+  double radius2 = 0;
+  for (size_t j = 0; j < count; ++j) {
+    const Vec3d d = mesh.position(neighbours[j]) - x;
+    const double u = dot(d, t1), v = dot(d, t2), h = dot(d, n);
+    powerU[0][j] = powerV[0][j] = 1;
+    powerU[1][j] = u;
+    powerV[1][j] = v;
+    height[j] = h;
+    radius2 += u * u + v * v + h * h;
+  }
+  radius2 /= double(count);
+  if (!(radius2 > 0)) return false;
+  for (int p = 2; p <= maxDegree; ++p)
+    for (size_t j = 0; j < count; ++j) {
+      powerU[p][j] = powerU[p - 1][j] * powerU[1][j];
+      powerV[p][j] = powerV[p - 1][j] * powerV[1][j];
+    }
+  // In units of the neighbourhood's RMS radius ρ the normal equations are well scaled: a moment
+  // of degree k scales by ρ^−k.
+  const double scale = 1 / std::sqrt(radius2);
+  double scalePower[maxDegree + 2];
+  scalePower[0] = 1;
+  for (int k = 1; k <= maxDegree + 1; ++k) scalePower[k] = scalePower[k - 1] * scale;
+  double moment[maxDegree + 1][maxDegree + 1] = {};
+  for (int degree = 2; degree <= maxDegree; ++degree)
+    for (int p = 0; p <= degree; ++p) {
+      moment[p][degree - p] = columnDot(powerU[p], powerV[degree - p], count) * scalePower[degree];
+    }
+  double m[terms * terms], rhs[terms];
+  for (int i = 0; i < terms; ++i) {
+    for (int k = 0; k < terms; ++k)
+      m[i * terms + k] = moment[exponentU[i] + exponentU[k]][exponentV[i] + exponentV[k]];
+    rhs[i] = columnDot(height, powerU[exponentU[i]], powerV[exponentV[i]], count) *
+             scalePower[exponentU[i] + exponentV[i] + 1];
+  }
+  if (!solveSymmetricPositive<terms>(m, rhs, 1e-10)) return false;
+  // h/ρ = a (u/ρ)² + ... : second-order coefficients scale by 1/ρ, slopes not at all.
+  fit.slopeU = rhs[3];
+  fit.slopeV = rhs[4];
+  fit.curvatureUU = 2 * rhs[0] * scale;
+  fit.curvatureUV = rhs[1] * scale;
+  fit.curvatureVV = 2 * rhs[2] * scale;
+  return std::isfinite(fit.slopeU) && std::isfinite(fit.slopeV) && std::isfinite(fit.curvatureUU) &&
+         std::isfinite(fit.curvatureUV) && std::isfinite(fit.curvatureVV);
+}
+
+}  // namespace
+
+PrincipalField principalByFit(const CurvatureMesh& mesh, int rings, bool withNormals) {
+  const size_t vertexCount = mesh.vertexCount;
+  PrincipalField field;
+  field.k1.resize(vertexCount);
+  field.k2.resize(vertexCount);
+  field.dir1.resize(vertexCount);
+  field.dir2.resize(vertexCount);
+  field.valid.resize(vertexCount);
+  if (withNormals) field.normal.resize(vertexCount);
+  struct Scratch {
+    NeighbourhoodScratch neighbourhood;
+    std::vector<uint32_t> neighbours;
+    std::vector<double> powers;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratches;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 512), [&](const tbb::blocked_range<size_t>& r) {
+    Scratch& scratch = scratches.local();
+    std::vector<uint32_t>& neighbours = scratch.neighbours;
+    for (size_t vi = r.begin(); vi < r.end(); ++vi) {
+      const uint32_t v = uint32_t(vi);
+      field.k1[v] = field.k2[v] = 0;
+      field.dir1[v] = field.dir2[v] = Vec3f();
+      field.valid[v] = 0;
+      if (withNormals) field.normal[v] = Vec3d();
+      gatherNeighbourhood(mesh, v, rings, scratch.neighbourhood, neighbours);
+      // Too few points for a quadric (a vertex of valence < 5): take one ring more.
+      if (neighbours.size() < kQuadricPoints && rings < 2)
+        gatherNeighbourhood(mesh, v, rings + 1, scratch.neighbourhood, neighbours);
+      if (neighbours.size() < kQuadricPoints) continue;
+      Vec3d n = mesh.vertexNormals[v];
+      if (!(dot(n, n) > 0)) continue;
+      const bool cubic = neighbours.size() >= kCubicPoints;
+      HeightFit fit;
+      Vec3d t1, t2;
+      bool ok = true;
+      for (int pass = 0; pass < 2 && ok; ++pass) {
+        if (pass == 1) {
+          // Refit in the frame of the fitted normal where the first frame was far off (the linear
+          // terms absorb a small tilt: refitting below kRefitSlope changed no error we measured).
+          if (fit.slopeU * fit.slopeU + fit.slopeV * fit.slopeV <= kRefitSlope * kRefitSlope) break;
+          n = normalizedOrZero(n - t1 * fit.slopeU - t2 * fit.slopeV);
+          if (!(dot(n, n) > 0)) ok = false;
+        }
+        t1 = anyPerpendicular(n);
+        t2 = cross(n, t1);
+        ok = ok && (cubic ? fitHeight<kCubicTerms>(mesh, v, neighbours, t1, t2, n, scratch.powers, fit)
+                         : fitHeight<kQuadricTerms>(mesh, v, neighbours, t1, t2, n, scratch.powers, fit));
+      }
+      if (!ok) continue;
+      // First fundamental form I = [[1 + d², de], [de, 1 + e²]] of the graph (u, v, h(u, v)) at 0,
+      // second II = Hessian(h)/W with W = √(1 + d² + e²) for the normal (−d, −e, 1)/W. The shape
+      // operator −I⁻¹·II (minus: positive where the surface bends away from n, as a sphere does
+      // from its outward normal) is symmetric in the orthonormal basis I = LLᵀ gives: −L⁻¹·II·L⁻ᵀ.
+      const double d = fit.slopeU, e = fit.slopeV, w = std::sqrt(1 + d * d + e * e);
+      const double l11 = std::sqrt(1 + d * d), l21 = d * e / l11, l22 = std::sqrt(1 + e * e - l21 * l21);
+      const double iiUU = fit.curvatureUU / w, iiUV = fit.curvatureUV / w, iiVV = fit.curvatureVV / w;
+      // X = L⁻¹·II, then B = X·L⁻ᵀ.
+      const double x11 = iiUU / l11, x12 = iiUV / l11;
+      const double x21 = (iiUV - l21 * x11) / l22, x22 = (iiVV - l21 * x12) / l22;
+      const double b11 = x11 / l11, b12 = (x12 - b11 * l21) / l22;
+      const double b22 = (x22 - (x21 / l11) * l21) / l22;
+      const SymmetricEigen2 eig = symmetricEigen2(-b11, -b12, -b22);
+      // Eigenvector y in the orthonormal basis is x = L⁻ᵀ y in (u, v).
+      const double xv = eig.v / l22, xu = (eig.u - l21 * xv) / l11;
+      const Vec3d tangentU = t1 + n * d, tangentV = t2 + n * e;
+      const Vec3d fittedNormal = normalizedOrZero(n - t1 * d - t2 * e);
+      const Vec3d dir1 = normalizedOrZero(tangentU * xu + tangentV * xv);
+      if (!(dot(dir1, dir1) > 0) || !std::isfinite(eig.k1) || !std::isfinite(eig.k2)) continue;
+      field.k1[v] = eig.k1;
+      field.k2[v] = eig.k2;
+      field.dir1[v] = toVec3f(dir1);
+      field.dir2[v] = toVec3f(cross(fittedNormal, dir1));
+      if (withNormals) field.normal[v] = fittedNormal;
+      field.valid[v] = 1;
+    }
+  });
+  return field;
+}
+
+}  // namespace geri::curvature_detail

@@ -1,0 +1,185 @@
+// Declarations private to the curvature estimators (curvature*.cpp), exposed for their tests:
+// the mesh adjacency and per-corner geometry every estimator shares, the small dense solvers,
+// and the per-face tensor fit of Rusinkiewicz (2004).
+#pragma once
+
+#include "geri/geometry/curvature.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace geri::curvature_detail {
+
+struct Vec3d {
+  double x = 0, y = 0, z = 0;
+  Vec3d() = default;
+  Vec3d(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+  explicit Vec3d(const Vec3f& v) : x(v.x), y(v.y), z(v.z) {}
+  Vec3d& operator+=(const Vec3d& b) { x += b.x; y += b.y; z += b.z; return *this; }
+  Vec3d& operator-=(const Vec3d& b) { x -= b.x; y -= b.y; z -= b.z; return *this; }
+};
+inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec3d operator-(const Vec3d& a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+inline Vec3d operator*(double s, const Vec3d& a) { return {a.x * s, a.y * s, a.z * s}; }
+inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+// The unit vector along a, or the zero vector for a zero (or non-finite) a.
+inline Vec3d normalizedOrZero(const Vec3d& a) {
+  const double l = length(a);
+  return l > 0 && std::isfinite(l) ? a * (1 / l) : Vec3d();
+}
+inline Vec3f toVec3f(const Vec3d& a) { return {float(a.x), float(a.y), float(a.z)}; }
+
+// A unit vector perpendicular to the unit vector n (Frisvad-style branch on the largest axis).
+Vec3d anyPerpendicular(const Vec3d& n);
+
+// Solves A x = b in place (b becomes x) for a symmetric positive definite n×n matrix A, given by
+// its full row-major storage, by an LDLᵀ factorisation (A is overwritten). Returns false, leaving
+// b undefined, if a pivot falls below relativePivot times the largest diagonal entry.
+template <int n>
+bool solveSymmetricPositive(double* a, double* b, double relativePivot = 1e-12) {
+  double largest = 0;
+  for (int i = 0; i < n; ++i) largest = std::max(largest, std::abs(a[i * n + i]));
+  if (!(largest > 0) || !std::isfinite(largest)) return false;
+  const double smallest = relativePivot * largest;
+  // A = L·D·Lᵀ, column by column: d_j and column j of L from row j's entries left of the
+  // diagonal, which are already L's (l_jk stored in place of a_jk) by the time they are read.
+  double rowTimesD[n > 0 ? n : 1];  // l_jk·d_k of the current row j
+  for (int j = 0; j < n; ++j) {
+    double d = a[j * n + j];
+    for (int k = 0; k < j; ++k) {
+      rowTimesD[k] = a[j * n + k] * a[k * n + k];
+      d -= a[j * n + k] * rowTimesD[k];
+    }
+    if (!(d > smallest)) return false;
+    a[j * n + j] = d;
+    const double inverse = 1 / d;
+    for (int i = j + 1; i < n; ++i) {
+      double s = a[i * n + j];
+      for (int k = 0; k < j; ++k) s -= a[i * n + k] * rowTimesD[k];
+      a[i * n + j] = s * inverse;
+    }
+  }
+  for (int i = 0; i < n; ++i)  // L y = b
+    for (int k = 0; k < i; ++k) b[i] -= a[i * n + k] * b[k];
+  for (int i = 0; i < n; ++i) b[i] /= a[i * n + i];  // D z = y
+  for (int i = n - 1; i >= 0; --i)                   // Lᵀ x = z
+    for (int k = i + 1; k < n; ++k) b[i] -= a[k * n + i] * b[k];
+  return true;
+}
+
+// The eigen-decomposition of the symmetric 2×2 matrix [[a, b], [b, c]]: k1 ≥ k2, (u, v) the
+// unit eigenvector of k1 (that of k2 is (−v, u)).
+struct SymmetricEigen2 {
+  double k1 = 0, k2 = 0;
+  double u = 1, v = 0;
+};
+SymmetricEigen2 symmetricEigen2(double a, double b, double c);
+
+// Rusinkiewicz (2004), "Estimating curvatures and their derivatives on triangle meshes", §3:
+// the symmetric 2×2 tensor [[e, f], [f, g]] that maps each of a face's three edges to the
+// difference of the vertex normals along it, in the least-squares sense. edgeU/edgeV are the
+// edges in a frame of the face plane, normalU/normalV the normal differences in the same frame.
+// Returns false for a degenerate face.
+bool fitFaceShapeOperator(const double edgeU[3], const double edgeV[3], const double normalU[3],
+                          const double normalV[3], double& e, double& f, double& g);
+
+// The same fit without symmetry: the general 2×2 matrix [[s11, s12], [s21, s22]] mapping the
+// edges to the given vector differences (the affine shape operator is not symmetric).
+bool fitFaceLinearMap(const double edgeU[3], const double edgeV[3], const double differenceU[3],
+                      const double differenceV[3], double s[4]);
+
+// Rusinkiewicz 2004, §3.1: a face's tangent frame (u, v) turned onto a vertex's tangent plane by
+// the smallest rotation taking faceNormal to vertexNormal, then read in the vertex frame (p1, p2):
+// rotation = [[p1·u', p1·v'], [p2·u', p2·v']], row-major. A tensor T in face coordinates reads
+// rotation·T·rotationᵀ in vertex coordinates.
+void faceToVertexRotation(const Vec3d& u, const Vec3d& v, const Vec3d& faceNormal, const Vec3d& p1, const Vec3d& p2,
+                          const Vec3d& vertexNormal, double rotation[4]);
+
+// A triangle's unit normal (zero if degenerate), area, the cotangents of its corner angles and
+// each corner's share of the mixed Voronoi area (Meyer, Desbrun, Schröder & Barr 2003, §3.3).
+struct TriangleGeometry {
+  Vec3d normal;
+  double area = 0;
+  double cotangent[3] = {0, 0, 0};
+  double cornerArea[3] = {0, 0, 0};
+  bool degenerate() const { return !(area > 0); }
+};
+TriangleGeometry triangleGeometry(const Vec3d& p0, const Vec3d& p1, const Vec3d& p2);
+
+// Adjacency and per-vertex geometry, in double precision, shared by every estimator. Per-triangle
+// quantities are recomputed where needed rather than stored: on large meshes, touching fresh
+// memory costs more than the arithmetic. Corner c is corner c % 3 of triangle c / 3. Vertex v's
+// corners are corners[cornerStart[v] .. cornerStart[v + 1]), its one-ring neighbours
+// ring[ringStart[v] .. ringStart[v + 1]).
+struct CurvatureMesh {
+  size_t vertexCount = 0, triangleCount = 0;
+  const Vec3f* points = nullptr;
+  const uint32_t* triangles = nullptr;
+  std::vector<uint32_t> cornerStart, corners;
+  std::vector<uint32_t> ringStart, ring;
+  std::vector<uint8_t> boundary;  // on an edge with only one triangle
+  // Per vertex: mixed Voronoi area S, unit normal from the face normals with Max's weights
+  // (Max 1999, "Weights for computing vertex normals from facet normals"), angle sum Σα and
+  // the integral absolute mean curvature ¼ Σ ‖e‖·|β| over the vertex's manifold edges.
+  std::vector<double> vertexAreas, angleSums, integralAbsMean;
+  std::vector<Vec3d> vertexNormals;
+
+  Vec3d position(uint32_t v) const { return Vec3d(points[v]); }
+  TriangleGeometry triangle(size_t t) const {
+    const uint32_t* idx = triangles + 3 * t;
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) return {};
+    return triangleGeometry(position(idx[0]), position(idx[1]), position(idx[2]));
+  }
+  const uint32_t* ringBegin(uint32_t v) const { return ring.data() + ringStart[v]; }
+  const uint32_t* ringEnd(uint32_t v) const { return ring.data() + ringStart[v + 1]; }
+  uint32_t ringSize(uint32_t v) const { return ringStart[v + 1] - ringStart[v]; }
+};
+
+// Builds the adjacency and geometry, the angle sums and integral absolute mean curvature only
+// with `integrals` (they are zero otherwise); throws InputError for a triangle list that is not a
+// whole number of triangles or that indexes past the positions.
+CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& triangles,
+                                 bool integrals);
+
+// Scratch for gatherNeighbourhood, one per thread: a vertex is taken once per call because its
+// stamp then equals the call's generation.
+struct NeighbourhoodScratch {
+  std::vector<uint32_t> stamp;
+  uint32_t generation = 0;
+};
+
+// The neighbourhood of vertex v within `rings` rings (1, 2, ...), without v itself, ordered by
+// ring and then by the mesh's adjacency (so the same for every thread count).
+void gatherNeighbourhood(const CurvatureMesh& mesh, uint32_t v, int rings, NeighbourhoodScratch& scratch,
+                         std::vector<uint32_t>& out);
+
+// Principal curvatures of every vertex: k1 ≥ k2, unit tangent directions, validity and, if asked
+// for, the unit normal the frame is built on (outward where the triangles face outward).
+struct PrincipalField {
+  std::vector<double> k1, k2;
+  std::vector<Vec3f> dir1, dir2;
+  std::vector<Vec3d> normal;
+  std::vector<uint8_t> valid;
+};
+
+PrincipalField principalByTensor(const CurvatureMesh& mesh, bool withNormals);
+PrincipalField principalByFit(const CurvatureMesh& mesh, int rings, bool withNormals);
+
+// Affine normal ξ, the affine shape operator's trace/2, determinant and eigenvalues, validity.
+struct AffineField {
+  std::vector<Vec3d> normal;
+  std::vector<double> mean, gaussian, k1, k2;
+  std::vector<uint8_t> valid;
+};
+
+AffineField affineStructures(const CurvatureMesh& mesh, const PrincipalField& principal, int rings);
+
+}  // namespace geri::curvature_detail
