@@ -1,4 +1,6 @@
 // Whole-renderer tests against closed-form images computed here, independently of the renderer.
+#include "geri/core/colormap.h"
+#include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/shapes.h"
 #include "geri/renderer/camera.h"
@@ -212,6 +214,80 @@ TEST_SUITE("render_analytic") {
     CHECK(std::isinf(image.at(0, 0, 4)));
     CHECK(image.at(0, 0, 11) == 0.0f);
     CHECK(image.at(0, 0, 3) == 0.0f);
+  }
+
+  TEST_CASE("attribute AOVs and a false-colour material read the mesh's curvature") {
+    // A tessellated unit sphere (poles on ±y, so the camera looks at its equator) with curvature.
+    PolygonMesh sphere;
+    const int rings = 60, segments = 120;
+    sphere.positions.push_back({0, 1, 0});
+    for (int i = 1; i < rings; ++i)
+      for (int j = 0; j < segments; ++j) {
+        const double theta = M_PI * i / rings, phi = 2 * M_PI * j / segments;
+        sphere.positions.push_back(Vec3f(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                                         float(std::sin(theta) * std::cos(phi))));
+      }
+    sphere.positions.push_back({0, -1, 0});
+    auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };
+    auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+      sphere.faceSizes.push_back(3);
+      sphere.faceIndices.insert(sphere.faceIndices.end(), {a, b, c});
+    };
+    const uint32_t south = uint32_t(sphere.positions.size() - 1);
+    for (int j = 0; j < segments; ++j) tri(0, ring(1, j), ring(1, j + 1));  // outward-facing
+    for (int i = 1; i + 1 < rings; ++i)
+      for (int j = 0; j < segments; ++j) {
+        tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+        tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+      }
+    for (int j = 0; j < segments; ++j) tri(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+    annotateCurvature(sphere, CurvatureOptions{}, "sphere");
+    computeVertexNormals(sphere);
+
+    Scene scene;
+    scene.render.width = scene.render.height = 21;
+    scene.render.spp = 4;
+    scene.render.aovs = {"k1", "dir1"};
+    scene.camera.position = {0, 0, 5};
+    scene.camera.lookAt = {0, 0, 0};
+    scene.camera.fovY = 20;
+    scene.ambient = Vec3f(1.0f);  // no lights: each pixel is ka = kd, the map's colour
+    Material shown;
+    shown.visualize = {"k1", Colormap::Sequential, 0.0f, 2.0f};
+    scene.materials = {shown};
+    Object object;
+    object.name = "sphere";
+    object.material = 0;
+    object.mesh = toTriangleMesh(sphere);
+    object.mesh.triangleMaterials.assign(object.mesh.triangleCount(), 0);
+    scene.objects = {object};
+    const Image image = render(scene);
+    REQUIRE(image.channelNames == std::vector<std::string>{"R", "G", "B", "A", "k1", "dir1.X", "dir1.Y", "dir1.Z"});
+    // The centre sees (0, 0, 1): k1 = 1 there, and dir1 is tangent (its z is 0; on a sphere every
+    // direction is principal, so the vertices' dir1 differ and their average is not unit).
+    CHECK(image.at(10, 10, 4) == doctest::Approx(1.0).epsilon(0.01));
+    CHECK(std::fabs(image.at(10, 10, 7)) < 0.02f);
+    // k1 = 1 is the middle of [0, 2]: the sequential map's centre colour.
+    const Vec3f expected = colormapColour(Colormap::Sequential, 0.5f);
+    for (int c = 0; c < 3; ++c) CHECK(image.at(10, 10, c) == doctest::Approx(expected[c]).epsilon(0.02));
+    // A corner misses the sphere: no attribute there.
+    CHECK(image.at(0, 0, 4) == 0.0f);
+  }
+
+  TEST_CASE("the colour maps pass through their published end and middle colours") {
+    auto srgb = [](Colormap map, float t) {
+      const Vec3f c = colormapColour(map, t);
+      return Vec3f(srgbFromLinear(c.x) * 255, srgbFromLinear(c.y) * 255, srgbFromLinear(c.z) * 255);
+    };
+    const Vec3f blue = srgb(Colormap::Diverging, 0), grey = srgb(Colormap::Diverging, 0.5f), red = srgb(Colormap::Diverging, 1);
+    CHECK(blue.x == doctest::Approx(59).epsilon(0.01));
+    CHECK(blue.z == doctest::Approx(192).epsilon(0.01));
+    CHECK(grey.x == doctest::Approx(221).epsilon(0.01));
+    CHECK(grey.y == doctest::Approx(221).epsilon(0.01));
+    CHECK(red.x == doctest::Approx(180).epsilon(0.01));
+    CHECK(srgb(Colormap::Sequential, 1).y == doctest::Approx(231).epsilon(0.01));
+    CHECK(srgb(Colormap::Sequential, -3).x == doctest::Approx(68).epsilon(0.01));  // clamped
+    CHECK(srgb(Colormap::Sequential, NAN).x == doctest::Approx(68).epsilon(0.01));
   }
 
   TEST_CASE("no shadow acne on a lit plane, far from the origin and at small scale") {

@@ -248,6 +248,47 @@ TEST_SUITE("scene_loader") {
     CHECK(loadError(pre + R"({"op": "simplify", "method": "qslim", "ratio": 0.5})" + post).find("unknown simplification method \"qslim\"") != std::string::npos);
   }
 
+  TEST_CASE("attribute AOVs and false-colour materials name attributes the meshes have") {
+    writeFile(scratch() / "tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+    const std::string curved = R"({"op": "subdivide", "scheme": "loop", "levels": 3}, {"op": "curvature"})";
+    auto scene = [&](const std::string& render, const std::string& materials, const std::string& geometry,
+                     const std::string& extra = "") {
+      return R"({"render": {)" + render + R"(}, "materials": {)" + materials +
+             R"(}, "objects": [{"name": "t", "material": "m", "mesh": "tet.off", "geometry": [)" + geometry + "]}" +
+             extra + "]}";
+    };
+    const std::string path = (scratch() / "scene.json").string();
+    // Auto range: symmetric about 0 for the diverging map, from the values on the mesh.
+    const Scene s = loadSceneFromText(scene(R"("aovs": ["k1", "dir1", "N"])", R"("m": {"visualize": "mean_curvature"})", curved), path);
+    CHECK(s.render.aovs == std::vector<std::string>{"k1", "dir1", "N"});
+    const Visualization& vis = s.materials[0].visualize;
+    CHECK(vis.attribute == "mean_curvature");
+    CHECK(vis.colormap == Colormap::Diverging);
+    CHECK(vis.high > 0);
+    CHECK(vis.low == -vis.high);
+    float largest = 0;
+    for (const VertexAttribute& a : s.objects[0].mesh.vertexAttributes)
+      if (a.name == "mean_curvature")
+        for (float v : a.values) largest = std::max(largest, std::fabs(v));
+    CHECK(vis.high <= largest);
+    // An explicit range and colour map are kept.
+    const Scene e = loadSceneFromText(
+        scene("", R"("m": {"visualize": "k1", "range": [0, 4], "colormap": "sequential", "ks": [0.2, 0.2, 0.2]})", curved), path);
+    CHECK(e.materials[0].visualize.low == 0.0f);
+    CHECK(e.materials[0].visualize.high == 4.0f);
+    CHECK(e.materials[0].visualize.colormap == Colormap::Sequential);
+
+    CHECK(loadError(scene(R"("aovs": ["k3"])", R"("m": {})", curved)).find("render.aovs[0]: unknown AOV \"k3\" (did you mean \"k1\"?)") != std::string::npos);
+    CHECK(loadError(scene(R"("aovs": ["k1"])", R"("m": {})", "")).find("curvature") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": "k1"})", "")).find("materials.m: material \"m\" shows the attribute \"k1\", which object \"t\"'s mesh does not have") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": "dir1"})", curved)).find("expected a scalar attribute") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": "k1", "range": [1, 1]})", curved)).find("materials.m.range: expected low < high") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": "k1", "colormap": "jet"})", curved)).find("unknown colour map \"jet\"") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"range": [0, 1]})", curved)).find("\"range\" belongs to a \"visualize\" material") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": "k1"})", curved, R"(, {"name": "ball", "material": "m", "shape": {"type": "sphere"}})"))
+              .find("exact sphere") != std::string::npos);
+  }
+
   TEST_CASE("the example in docs/scene-format.md is scenes/example.json, and it loads") {
     std::ifstream doc(std::string(GERI_SOURCE_DIR) + "/docs/scene-format.md");
     const std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());

@@ -37,6 +37,12 @@ struct Describe {
     return "subdivide (" + std::string(schemeName(op.options.scheme)) + ", " + std::to_string(levels) +
            (levels == 1 ? " level)" : " levels)");
   }
+  std::string operator()(const CurvatureOp& op) const {
+    const CurvatureOptions& o = op.options;
+    std::string what = o.method == PrincipalCurvatureMethod::Fit ? "fit, " + std::to_string(o.rings) + "-ring" : "tensor";
+    if (o.affine) what += ", affine";
+    return "curvature (" + what + ")";
+  }
 };
 
 struct Run {
@@ -47,6 +53,11 @@ struct Run {
   PolygonMesh operator()(const SimplifyOp& op, const PolygonMesh& mesh) const {
     return simplify(mesh, op.options, source);
   }
+  PolygonMesh operator()(const CurvatureOp& op, const PolygonMesh& mesh) const {
+    PolygonMesh annotated = mesh;
+    annotateCurvature(annotated, op.options, source);
+    return annotated;
+  }
 };
 
 }  // namespace
@@ -56,6 +67,7 @@ std::string geometryOpName(const GeometryOp& op) {
     using T = std::decay_t<decltype(o)>;
     if constexpr (std::is_same_v<T, SubdivideOp>) return "subdivide";
     if constexpr (std::is_same_v<T, SimplifyOp>) return "simplify";
+    if constexpr (std::is_same_v<T, CurvatureOp>) return "curvature";
     return "?";
   }, op);
 }

@@ -21,11 +21,20 @@
 
 namespace geri {
 
-std::vector<std::string> aovChannels(const std::string& aov) {
+std::vector<std::string> aovChannels(const Scene& scene, const std::string& aov) {
   if (aov == "Z") return {"Z"};
   if (aov == "N") return {"N.X", "N.Y", "N.Z"};
   if (aov == "albedo") return {"albedo.R", "albedo.G", "albedo.B"};
   if (aov == "objectId") return {"objectId"};
+  for (const Object& object : scene.objects) {
+    for (const VertexAttribute& a : object.mesh.vertexAttributes) {
+      if (a.name != aov) continue;
+      if (a.components == 1) return {aov};
+      std::vector<std::string> channels;
+      for (int c = 0; c < a.components; ++c) channels.push_back(aov + "." + "XYZW"[std::min(c, 3)]);
+      return channels;
+    }
+  }
   return {};
 }
 
@@ -74,8 +83,44 @@ constexpr int kTileSize = 32;
 // The channel layout of the output image, as offsets into one pixel.
 struct ChannelLayout {
   int z = -1, normal = -1, albedo = -1, objectId = -1;
+  struct Attribute {
+    std::string name;
+    int offset, components;
+  };
+  std::vector<Attribute> attributes;  // AOVs of mesh attributes, in request order
   int count = 4;
 };
+
+// Per object, the mesh attributes the render reads: those of the attribute AOVs (null where the
+// object has none, which reads as 0) and those of its false-colour materials, by material.
+struct ObjectAttributes {
+  std::vector<const VertexAttribute*> aovs;
+  std::vector<const VertexAttribute*> visualized;  // per scene material; null unless it visualizes
+};
+
+std::vector<ObjectAttributes> gatherAttributes(const Scene& scene, const ChannelLayout& layout) {
+  std::vector<ObjectAttributes> out(scene.objects.size());
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    auto find = [&](const std::string& name) -> const VertexAttribute* {
+      for (const VertexAttribute& a : scene.objects[o].mesh.vertexAttributes)
+        if (a.name == name) return &a;
+      return nullptr;
+    };
+    for (const auto& channel : layout.attributes) out[o].aovs.push_back(find(channel.name));
+    out[o].visualized.assign(scene.materials.size(), nullptr);
+    for (size_t m = 0; m < scene.materials.size(); ++m) {
+      const std::string& name = scene.materials[m].visualize.attribute;
+      if (!name.empty()) out[o].visualized[m] = find(name);
+    }
+  }
+  return out;
+}
+
+// Component c of attribute a at barycentric (u, v) of triangle tri.
+inline float interpolate(const VertexAttribute& a, const uint32_t* tri, float u, float v, int c) {
+  const size_t k = size_t(a.components);
+  return (1.0f - u - v) * a.values[k * tri[0] + c] + u * a.values[k * tri[1] + c] + v * a.values[k * tri[2] + c];
+}
 
 struct SurfaceHit {
   Vec3f position;
@@ -83,6 +128,8 @@ struct SurfaceHit {
   Vec3f shadingNormal;    // unit, same hemisphere as geometricNormal
   int material;
   int objectIndex;
+  const uint32_t* triangle = nullptr;  // meshes: the hit triangle's vertex indices
+  float u = 0, v = 0;                  // ... and the barycentric coordinates of the hit
 };
 
 SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, const Vec3f& origin,
@@ -118,6 +165,9 @@ SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, con
       hit.shadingNormal = hit.geometricNormal;
     }
     hit.material = mesh.triangleMaterials[rh.hit.primID];
+    hit.triangle = tri;
+    hit.u = u;
+    hit.v = v;
   }
   // Two-sided shading: turn the frame towards the viewer.
   if (dot(hit.geometricNormal, direction) > 0) hit.geometricNormal = -hit.geometricNormal;
@@ -132,6 +182,7 @@ class TileRenderer {
       : scene_(scene),
         embree_(embree),
         layout_(layout),
+        attributes_(gatherAttributes(scene, layout)),
         image_(image),
         camera_(scene.camera, scene.render.width, scene.render.height),
         grid_(uint32_t(scene.render.spp)),
@@ -152,6 +203,8 @@ class TileRenderer {
     float coverage = 0.0f;
     float nearestDepth = std::numeric_limits<float>::infinity();
     float objectId = 0.0f, objectIdDistance = std::numeric_limits<float>::infinity();
+    Material falseColour;  // a false-colour material's Phong terms at the current hit
+    float attributeSums[64] = {};  // the attribute AOVs' channels (aovChannelCount() checks the bound)
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
 
@@ -179,11 +232,29 @@ class TileRenderer {
         continue;
       }
       const SurfaceHit hit = surfaceAt(embree_, rh, origin, direction);
-      const Material& material = scene_.materials[size_t(hit.material)];
-      colour += shade(hit, material, -direction, context, shadowRays);
+      const ObjectAttributes& attributes = attributes_[size_t(hit.objectIndex)];
+      const Material* material = &scene_.materials[size_t(hit.material)];
+      if (const VertexAttribute* shown = attributes.visualized[size_t(hit.material)]) {
+        const Visualization& vis = material->visualize;
+        const float value = interpolate(*shown, hit.triangle, hit.u, hit.v, 0);
+        falseColour.ks = material->ks;  // the Phong terms only: no strings copied per sample
+        falseColour.shininess = material->shininess;
+        falseColour.emission = material->emission;
+        falseColour.kd = colormapColour(vis.colormap, (value - vis.low) / (vis.high - vis.low));
+        falseColour.ka = falseColour.kd;
+        material = &falseColour;
+      }
+      colour += shade(hit, *material, -direction, context, shadowRays);
       coverage += 1.0f;
       normalSum += hit.shadingNormal;
-      albedoSum += material.kd;
+      albedoSum += material->kd;
+      for (size_t i = 0; i < layout_.attributes.size(); ++i) {
+        const VertexAttribute* a = attributes.aovs[i];
+        if (!a || !hit.triangle) continue;
+        const auto& channel = layout_.attributes[i];
+        for (int c = 0; c < channel.components; ++c)
+          attributeSums[channel.offset - 4 + c] += interpolate(*a, hit.triangle, hit.u, hit.v, c);
+      }
       nearestDepth = std::fmin(nearestDepth, camera_.depth(hit.position));
       const float centreDistance = dx * dx + dy * dy;
       if (centreDistance < objectIdDistance) {
@@ -210,6 +281,9 @@ class TileRenderer {
       out[layout_.albedo + 2] = albedoSum.z * inv;
     }
     if (layout_.objectId >= 0) out[layout_.objectId] = objectId;
+    for (const auto& channel : layout_.attributes) {
+      for (int c = 0; c < channel.components; ++c) out[channel.offset + c] = attributeSums[channel.offset - 4 + c] * inv;
+    }
   }
 
   Vec3f shade(const SurfaceHit& hit, const Material& material, const Vec3f& toViewer, RTCIntersectContext& context,
@@ -240,6 +314,7 @@ class TileRenderer {
   const Scene& scene_;
   const detail::EmbreeScene& embree_;
   const ChannelLayout& layout_;
+  std::vector<ObjectAttributes> attributes_;
   Image& image_;
   PerspectiveCamera camera_;
   detail::SampleGrid grid_;
@@ -261,10 +336,15 @@ Image render(const Scene& scene, const RenderOptions& options) {
     else if (aov == "N") layout.normal = first;
     else if (aov == "albedo") layout.albedo = first;
     else if (aov == "objectId") layout.objectId = first;
-    else throw RuntimeError("unknown AOV \"" + aov + "\"");
-    for (const std::string& c : aovChannels(aov)) image.channelNames.push_back(c);
+    const std::vector<std::string> channels = aovChannels(scene, aov);
+    if (channels.empty()) throw RuntimeError("unknown AOV \"" + aov + "\": neither built in nor a mesh attribute");
+    if (layout.z != first && layout.normal != first && layout.albedo != first && layout.objectId != first)
+      layout.attributes.push_back({aov, first, int(channels.size())});
+    for (const std::string& c : channels) image.channelNames.push_back(c);
   }
   layout.count = int(image.channelNames.size());
+  // The per-pixel accumulator of attribute channels is a fixed array.
+  if (layout.count - 4 > 64) throw RuntimeError("too many AOV channels (" + std::to_string(layout.count - 4) + "); at most 64");
   image.pixels.assign(size_t(rs.width) * size_t(rs.height) * image.channelCount(), 0.0f);
 
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();

@@ -103,6 +103,20 @@ SimplifyOp readSimplify(const detail::Node& node) {
   return op;
 }
 
+CurvatureOp readCurvature(const detail::Node& node) {
+  detail::ObjectReader o(node, keysOf(specOf("curvature")));
+  o.finish();
+  CurvatureOp op;
+  CurvatureOptions& c = op.options;
+  if (auto v = o.optional("method"))
+    c.method = v->choice({"fit", "tensor"}, "curvature method") == "fit" ? PrincipalCurvatureMethod::Fit
+                                                                         : PrincipalCurvatureMethod::Tensor;
+  if (auto v = o.optional("rings")) c.rings = int(v->integer(1, 2));
+  if (auto v = o.optional("affine")) c.affine = v->boolean();
+  if (auto v = o.optional("smoothing")) c.smoothingIterations = int(v->integer(0, 100));
+  return op;
+}
+
 }  // namespace
 
 const std::vector<GeometryOpSpec>& geometryOpSpecs() {
@@ -126,6 +140,12 @@ const std::vector<GeometryOpSpec>& geometryOpSpecs() {
         {"tangent_weight", Kind::Number, "ddem: weight of the normal term T (default 1)"},
         {"curvature_weight", Kind::Number, "ddem: weight of the curvature term C (default 0: off)"},
         {"min_triangle_quality", Kind::Number, "refuse collapses leaving triangles below this quality (default 0.05)"}}},
+      {"curvature",
+       "per-vertex curvature attributes (mean_curvature, gaussian_curvature, k1, k2, dir1, dir2, ...)",
+       {{"method", Kind::String, "principal curvatures: fit (default: least-squares fit) or tensor (Rusinkiewicz)"},
+        {"rings", Kind::Integer, "fit neighbourhood, 1 or 2 rings (default 2)"},
+        {"affine", Kind::Boolean, "also the affine normal and affine curvatures (default false)"},
+        {"smoothing", Kind::Integer, "rounds of one-ring averaging of the scalar fields (default 0)"}}},
   };
   return specs;
 }
@@ -140,6 +160,7 @@ GeometryOp readGeometryOp(const Node& node) {
   const std::string op = node.member("op").choice(ops, "geometry op");
   // One branch per op in geometryOpSpecs().
   if (op == "simplify") return readSimplify(node);
+  if (op == "curvature") return readCurvature(node);
   return readSubdivide(node);
 }
 

@@ -2,6 +2,7 @@
 
 #include "geri/core/error.h"
 #include "geri/geometry/mesh_io.h"
+#include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/shapes.h"
 #include "geometry_ops_internal.h"
@@ -77,11 +78,96 @@ class SceneLoader {
     if (auto m = top.optional("materials")) readMaterials(*m, scene);
     if (auto l = top.optional("lights")) readLights(*l, scene);
     readObjects(top.get("objects"), scene);
+    checkAttributeAovs(scene);
+    checkVisualizations(scene);
     if (scene.render.output.empty()) scene.render.output = resolve(fs::path(file_).stem().string() + ".exr");
     return scene;
   }
 
  private:
+  // Every attribute AOV must exist on some mesh, with one component count.
+  void checkAttributeAovs(const Scene& scene) const {
+    for (const auto& [name, node] : attributeAovs_) {
+      int components = 0;
+      std::vector<std::string> known;
+      for (const Object& object : scene.objects) {
+        for (const VertexAttribute& a : object.mesh.vertexAttributes) {
+          if (std::find(known.begin(), known.end(), a.name) == known.end()) known.push_back(a.name);
+          if (a.name != name) continue;
+          if (components != 0 && components != a.components)
+            node.fail("AOV \"" + name + "\" has " + std::to_string(components) + " components on one object and " +
+                      std::to_string(a.components) + " on " + object.name);
+          components = a.components;
+        }
+      }
+      if (components == 0) {
+        std::vector<std::string> choices = aovChoices();
+        choices.insert(choices.end(), known.begin(), known.end());
+        node.fail("unknown AOV \"" + name + "\"" + didYouMean(name, choices) + ": it is not built in (" +
+                  joinQuoted(aovChoices()) + ") and no object's mesh has a vertex attribute of that name" +
+                  (known.empty() ? std::string(" (a {\"op\": \"curvature\"} geometry step adds curvature attributes)")
+                                 : "; the meshes have " + joinQuoted(known)));
+      }
+    }
+  }
+
+  // Every object a false-colour material is used on must carry its attribute as a scalar; the
+  // range, where not given, is taken from the values on those objects.
+  void checkVisualizations(Scene& scene) const {
+    for (const auto& [index, node] : visualizeNodes_) {
+      Material& material = scene.materials[size_t(index)];
+      const std::string& name = material.visualize.attribute;
+      std::vector<float> values;
+      bool used = false;
+      for (const Object& object : scene.objects) {
+        const bool usesIt = object.material == index ||
+                            std::find(object.mesh.triangleMaterials.begin(), object.mesh.triangleMaterials.end(), index) !=
+                                object.mesh.triangleMaterials.end();
+        if (!usesIt) continue;
+        used = true;
+        if (object.kind == ShapeKind::Sphere)
+          node.fail("material \"" + material.name + "\" shows the attribute \"" + name + "\", but object \"" +
+                    object.name + "\" is an exact sphere without vertex attributes; use a mesh");
+        const VertexAttribute* attribute = nullptr;
+        const VertexAttribute* valid = nullptr;
+        for (const VertexAttribute& a : object.mesh.vertexAttributes) {
+          if (a.name == name) attribute = &a;
+          if (a.name == curvature_names::kValid) valid = &a;
+        }
+        if (!attribute)
+          node.fail("material \"" + material.name + "\" shows the attribute \"" + name + "\", which object \"" +
+                    object.name + "\"'s mesh does not have (a {\"op\": \"curvature\"} geometry step adds curvature attributes)");
+        if (attribute->components != 1)
+          node.fail("material \"" + material.name + "\" shows \"" + name + "\", which has " +
+                    std::to_string(attribute->components) + " components; expected a scalar attribute");
+        for (size_t v = 0; v < attribute->values.size(); ++v) {
+          if (valid && valid->values[v] == 0.0f) continue;
+          if (std::isfinite(attribute->values[v])) values.push_back(attribute->values[v]);
+        }
+      }
+      if (!used || explicitRange_.count(index) || values.empty()) continue;
+      // The automatic range ignores the extreme 2 % on each side (lone spikes at creases and
+      // corners would otherwise wash the rest out): symmetric about 0 for the diverging map.
+      auto quantile = [&](double q) {
+        const size_t k = std::min(values.size() - 1, size_t(q * double(values.size() - 1)));
+        std::nth_element(values.begin(), values.begin() + ptrdiff_t(k), values.end());
+        return values[k];
+      };
+      float low, high;
+      if (material.visualize.colormap == Colormap::Diverging) {
+        for (float& v : values) v = std::fabs(v);
+        high = quantile(0.98);
+        low = -high;
+      } else {
+        low = quantile(0.02);
+        high = quantile(0.98);
+      }
+      if (!(high > low)) high = low + 1;
+      material.visualize.low = low;
+      material.visualize.high = high;
+    }
+  }
+
   std::string resolve(const std::string& relative) const {
     const fs::path p(relative);
     return p.is_absolute() ? p.string() : (baseDir_ / p).lexically_normal().string();
@@ -105,10 +191,11 @@ class SceneLoader {
       for (size_t i = 0; i < v->size(); ++i) {
         const Node e = v->element(i);
         const std::string name = e.string();
-        if (std::find(aovChoices().begin(), aovChoices().end(), name) == aovChoices().end())
-          e.fail("unknown AOV \"" + name + "\"" + didYouMean(name, aovChoices()) + "; expected one of " +
-                 joinQuoted(aovChoices()));
+        if (name.empty()) e.fail("an AOV name is empty");
         if (std::find(r.aovs.begin(), r.aovs.end(), name) != r.aovs.end()) e.fail("AOV \"" + name + "\" is listed twice");
+        // Names that are not built in are mesh attributes, checked once the objects are loaded.
+        if (std::find(aovChoices().begin(), aovChoices().end(), name) == aovChoices().end())
+          attributeAovs_.push_back({name, e});
         r.aovs.push_back(name);
       }
     }
@@ -148,7 +235,7 @@ class SceneLoader {
     node.expectObject();
     for (auto it = node.value().begin(); it != node.value().end(); ++it) {
       const Node m = node.member(it.key());
-      ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission"});
+      ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "visualize", "range", "colormap"});
       o.finish();
       Material mat;
       mat.name = it.key();
@@ -158,6 +245,24 @@ class SceneLoader {
       if (auto v = o.optional("ks")) mat.ks = v->colour();
       if (auto v = o.optional("shininess")) mat.shininess = float(v->number(0, 1e6));
       if (auto v = o.optional("emission")) mat.emission = v->colour();
+      if (auto v = o.optional("visualize")) {
+        mat.visualize.attribute = v->nonEmptyString();
+        visualizeNodes_.push_back({int(scene.materials.size()), m});
+        if (auto c = o.optional("colormap"))
+          mat.visualize.colormap =
+              c->choice({"diverging", "sequential"}, "colour map") == "diverging" ? Colormap::Diverging : Colormap::Sequential;
+        if (auto r = o.optional("range")) {
+          r->expectArray();
+          if (r->size() != 2) r->fail("expected [low, high]");
+          mat.visualize.low = float(r->element(0).number());
+          mat.visualize.high = float(r->element(1).number());
+          if (!(mat.visualize.low < mat.visualize.high)) r->fail("expected low < high");
+          explicitRange_.insert(int(scene.materials.size()));
+        }
+      } else {
+        if (o.has("range")) m.member("range").fail("\"range\" belongs to a \"visualize\" material");
+        if (o.has("colormap")) m.member("colormap").fail("\"colormap\" belongs to a \"visualize\" material");
+      }
       materialIndex_[mat.name] = int(scene.materials.size());
       scene.materials.push_back(mat);
     }
@@ -398,6 +503,15 @@ class SceneLoader {
       const float l = length(w);
       n = l > 0 ? w / l : Vec3f(0, 0, 1);
     }
+    // Vector attributes (principal directions, the affine normal) turn with the object; scalars
+    // stay in the object's own units.
+    for (VertexAttribute& a : t.vertexAttributes) {
+      if (a.components != 3) continue;
+      for (size_t k = 0; k + 2 < a.values.size(); k += 3) {
+        const Vec3f w = worldFromObject.applyToVector(Vec3f(a.values[k], a.values[k + 1], a.values[k + 2]));
+        a.values[k] = w.x, a.values[k + 1] = w.y, a.values[k + 2] = w.z;
+      }
+    }
     return t;
   }
 
@@ -443,6 +557,9 @@ class SceneLoader {
   std::map<std::string, int> materialIndex_;      // scene material name → index
   std::map<std::string, int> meshMaterialIndex_;  // "mesh path#material" → index of its scene copy
   std::map<std::string, std::unique_ptr<PolygonMesh>> meshCache_;
+  std::vector<std::pair<std::string, Node>> attributeAovs_;  // AOVs naming mesh attributes, where they were written
+  std::vector<std::pair<int, Node>> visualizeNodes_;         // false-colour materials, where they were written
+  std::set<int> explicitRange_;                               // ... of those, the ones with a "range"
 };
 
 }  // namespace

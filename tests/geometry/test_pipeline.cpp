@@ -3,9 +3,12 @@
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/pipeline.h"
+#include "geri/scene/geometry_ops.h"
+#include "geri/core/error.h"
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <string>
 
 using namespace geri;
@@ -71,5 +74,100 @@ TEST_SUITE("pipeline") {
     CHECK(reports[1].facesIn == 4 * 6966);
     CHECK(out.faceCount() == 3 * 4 * 6966);
     CHECK(reports[1].seconds >= 0);
+  }
+
+  // A latitude-longitude sphere of radius r, outward-facing triangles.
+  PolygonMesh latLongSphere(float r, int rings, int segments) {
+    PolygonMesh m;
+    m.positions.push_back({0, 0, r});
+    for (int i = 1; i < rings; ++i) {
+      const double theta = M_PI * i / rings;
+      for (int j = 0; j < segments; ++j) {
+        const double phi = 2 * M_PI * j / segments;
+        m.positions.push_back(Vec3f(float(r * std::sin(theta) * std::cos(phi)), float(r * std::sin(theta) * std::sin(phi)),
+                                    float(r * std::cos(theta))));
+      }
+    }
+    m.positions.push_back({0, 0, -r});
+    const uint32_t south = uint32_t(m.positions.size() - 1);
+    auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };
+    auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+      m.faceSizes.push_back(3);
+      m.faceIndices.insert(m.faceIndices.end(), {a, b, c});
+    };
+    for (int j = 0; j < segments; ++j) tri(0, ring(1, j), ring(1, j + 1));
+    for (int i = 1; i + 1 < rings; ++i) {
+      for (int j = 0; j < segments; ++j) {
+        tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+        tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+      }
+    }
+    for (int j = 0; j < segments; ++j) tri(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+    return m;
+  }
+
+  const VertexAttribute* attributeNamed(const PolygonMesh& m, const std::string& name) {
+    for (const VertexAttribute& a : m.vertexAttributes)
+      if (a.name == name) return &a;
+    return nullptr;
+  }
+
+  TEST_CASE("the curvature op stores the named fields, which later ops drop") {
+    const float r = 2.0f;
+    const PolygonMesh sphere = latLongSphere(r, 40, 80);
+    const GeometryOp op = parseGeometryOpOptions(R"({"op": "curvature", "method": "fit", "rings": 2})", "test");
+    std::vector<StageReport> reports;
+    const PolygonMesh annotated = runGeometryPipeline(sphere, {op}, "sphere", &reports);
+    REQUIRE(reports.size() == 1);
+    CHECK(reports[0].op == "curvature (fit, 2-ring)");
+    CHECK(annotated.positions == sphere.positions);
+    for (const char* name : {"mean_curvature", "gaussian_curvature", "abs_mean_curvature", "k1", "k2", "dir1", "dir2",
+                             "curvature_valid"}) {
+      CAPTURE(name);
+      const VertexAttribute* a = attributeNamed(annotated, name);
+      REQUIRE(a != nullptr);
+      CHECK(a->values.size() == size_t(a->components) * sphere.positions.size());
+    }
+    CHECK(attributeNamed(annotated, "affine_normal") == nullptr);  // not asked for
+    const VertexAttribute& k1 = *attributeNamed(annotated, "k1");
+    const VertexAttribute& k2 = *attributeNamed(annotated, "k2");
+    const VertexAttribute& mean = *attributeNamed(annotated, "mean_curvature");
+    const VertexAttribute& gauss = *attributeNamed(annotated, "gaussian_curvature");
+    const VertexAttribute& dir1 = *attributeNamed(annotated, "dir1");
+    const VertexAttribute& valid = *attributeNamed(annotated, "curvature_valid");
+    // Away from the poles (whose fans are needles), every estimator gives 1/r and 1/r².
+    for (size_t v = 1; v + 1 < sphere.positions.size(); ++v) {
+      const Vec3f& p = sphere.positions[v];
+      if (std::abs(p.z) > 0.9f * r) continue;
+      CAPTURE(v);
+      CHECK(valid.values[v] == 1.0f);
+      CHECK(k1.values[v] == doctest::Approx(1 / r).epsilon(0.01));
+      CHECK(k2.values[v] == doctest::Approx(1 / r).epsilon(0.01));
+      CHECK(mean.values[v] == doctest::Approx(1 / r).epsilon(0.02));
+      CHECK(gauss.values[v] == doctest::Approx(1 / (r * r)).epsilon(0.02));
+      const Vec3f d(dir1.values[3 * v], dir1.values[3 * v + 1], dir1.values[3 * v + 2]);
+      CHECK(length(d) == doctest::Approx(1.0f).epsilon(1e-4));
+      CHECK(std::abs(dot(d, p)) < 1e-3f * r);  // tangent
+    }
+    // Subdivision moves vertices: the fields no longer describe them and are dropped.
+    SubdivideOp loop;
+    loop.options.scheme = SubdivisionScheme::Loop;
+    CHECK(runGeometryPipeline(annotated, {loop}, "sphere").vertexAttributes.empty());
+    // Running it twice replaces rather than duplicates.
+    CHECK(runGeometryPipeline(annotated, {op}, "sphere").vertexAttributes.size() == annotated.vertexAttributes.size());
+  }
+
+  TEST_CASE("the curvature op rejects bad parameters and faceless meshes") {
+    CHECK_THROWS_AS(parseGeometryOpOptions(R"({"op": "curvature", "rings": 3})", "cli"), InputError);
+    CHECK_THROWS_AS(parseGeometryOpOptions(R"({"op": "curvature", "method": "jet"})", "cli"), InputError);
+    CHECK_THROWS_AS(parseGeometryOpOptions(R"({"op": "curvature", "ring": 2})", "cli"), InputError);
+    PolygonMesh points;
+    points.positions = {{0, 0, 0}, {1, 0, 0}};
+    try {
+      runGeometryPipeline(points, {CurvatureOp{}}, "points.ply");
+      FAIL("no InputError");
+    } catch (const InputError& e) {
+      CHECK(e.where().file == "points.ply");
+    }
   }
 }

@@ -4,8 +4,10 @@
 #pragma once
 
 #include "geri/core/vec.h"
+#include "geri/geometry/mesh.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace geri {
@@ -51,6 +53,29 @@ struct CurvatureField {
 // triangle. The mesh may have boundaries; non-manifold edges add nothing to the one-ring sums.
 CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& triangles,
                                  const CurvatureOptions& options = {});
+
+// The attribute names annotateCurvature() stores (fixed: users, scene files and tools rely on
+// them). Vectors have 3 components; curvature_valid is 1 or 0.
+namespace curvature_names {
+inline constexpr const char* kMean = "mean_curvature";
+inline constexpr const char* kGaussian = "gaussian_curvature";
+inline constexpr const char* kAbsMean = "abs_mean_curvature";
+inline constexpr const char* kK1 = "k1";
+inline constexpr const char* kK2 = "k2";
+inline constexpr const char* kDir1 = "dir1";
+inline constexpr const char* kDir2 = "dir2";
+inline constexpr const char* kAffineNormal = "affine_normal";
+inline constexpr const char* kAffineMean = "affine_mean_curvature";
+inline constexpr const char* kAffineGaussian = "affine_gaussian_curvature";
+inline constexpr const char* kAffineK1 = "affine_k1";
+inline constexpr const char* kAffineK2 = "affine_k2";
+inline constexpr const char* kValid = "curvature_valid";
+}  // namespace curvature_names
+
+// Estimates curvature on `mesh` (polygons are fanned into triangles for it) and stores every
+// computed field as a vertex attribute under the names above, replacing attributes of the same
+// name. Throws InputError naming `source` for a mesh without faces.
+void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source);
 
 // |κ1| + |κ2| at a vertex from its discrete integrals: the angle sum Σα of its corners (the
 // integral Gaussian curvature is 2π − Σα inside, π − Σα on a boundary), the integral absolute

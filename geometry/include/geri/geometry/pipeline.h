@@ -3,6 +3,7 @@
 // and `geri mesh OP` both produce these (scene/geometry_ops.h parses them).
 #pragma once
 
+#include "geri/geometry/curvature.h"
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/mesh.h"
 #include "geri/geometry/simplify.h"
@@ -22,9 +23,15 @@ struct SimplifyOp {
   SimplifyOptions options;
 };
 
-using GeometryOp = std::variant<SubdivideOp, SimplifyOp>;
+// Annotates the mesh with curvature attributes (curvature.h); put it last, since the other ops
+// drop vertex attributes.
+struct CurvatureOp {
+  CurvatureOptions options;
+};
 
-// The name of an op as the scene file writes it ("subdivide", "simplify").
+using GeometryOp = std::variant<SubdivideOp, SimplifyOp, CurvatureOp>;
+
+// The name of an op as the scene file writes it ("subdivide", "simplify", "curvature").
 std::string geometryOpName(const GeometryOp& op);
 
 // What one stage did, for the face count and time printed per stage.

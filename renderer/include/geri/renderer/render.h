@@ -27,8 +27,11 @@ struct RenderOptions {
 };
 
 // The image channels an AOV name adds, in order: "Z" → Z; "N" → N.X N.Y N.Z;
-// "albedo" → albedo.R albedo.G albedo.B; "objectId" → objectId.
-std::vector<std::string> aovChannels(const std::string& aov);
+// "albedo" → albedo.R albedo.G albedo.B; "objectId" → objectId; a per-vertex mesh attribute
+// (e.g. "k1") → its name for a scalar, NAME.X NAME.Y NAME.Z for a vector (empty if no mesh has
+// it). Attribute channels are interpolated across each hit triangle and averaged over the
+// pixel's samples like N (0 where a sample misses or hits an object without the attribute).
+std::vector<std::string> aovChannels(const Scene& scene, const std::string& aov);
 
 // Renders `scene` with its own render settings. The image has channels R G B A followed by the
 // channels of each requested AOV. The result depends only on the scene (its seed included), not

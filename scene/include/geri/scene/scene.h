@@ -2,6 +2,7 @@
 // geometry stage. Produced by loadScene() (load_scene.h); the format is docs/scene-format.md.
 #pragma once
 
+#include "geri/core/colormap.h"
 #include "geri/core/transform.h"
 #include "geri/core/vec.h"
 #include "geri/geometry/mesh.h"
@@ -28,7 +29,9 @@ struct RenderSettings {
   uint64_t seed = 0;
   std::string output;        // absolute or relative to the working directory (resolved by the loader)
   std::string preview;       // PNG path, empty for none
-  std::vector<std::string> aovs;  // names from aovNames() in renderer/render.h
+  // Built-in AOVs (Z, N, albedo, objectId) and names of per-vertex mesh attributes (see
+  // aovChannels() in renderer/render.h).
+  std::vector<std::string> aovs;
   PixelFilter filter = PixelFilter::Box;
   ExrPixelType pixelType = ExrPixelType::Half;
 };
@@ -40,6 +43,14 @@ struct Camera {
   float fovY = 45.0f;  // vertical field of view, degrees
 };
 
+// A false-colour material: kd (and ka) at each point come from a colour map of a per-vertex
+// attribute, interpolated across the triangle, mapped linearly from [low, high] to [0, 1].
+struct Visualization {
+  std::string attribute;  // empty: an ordinary material
+  Colormap colormap = Colormap::Diverging;
+  float low = 0, high = 1;
+};
+
 struct Material {
   std::string name;
   Vec3f ka{0.8f};  // ambient reflectance; defaults to kd
@@ -47,6 +58,7 @@ struct Material {
   Vec3f ks{0.0f};
   float shininess = 32.0f;
   Vec3f emission{0.0f};
+  Visualization visualize;
 };
 
 enum class LightType { Point, Directional, Spot };

@@ -1,0 +1,64 @@
+// The `curvature` op: a CurvatureField stored on the mesh under the attribute names users and
+// tools rely on (curvature.h).
+#include "geri/geometry/curvature.h"
+
+#include "geri/core/error.h"
+
+#include <string>
+
+namespace geri {
+
+void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source) {
+  // Polygons are fanned for the estimate; the vertices (and so the attributes) are the mesh's own.
+  std::vector<uint32_t> triangles;
+  triangles.reserve(mesh.faceIndices.size());
+  size_t corner = 0;
+  for (uint32_t n : mesh.faceSizes) {
+    for (uint32_t k = 1; k + 1 < n; ++k) {
+      triangles.insert(triangles.end(), {mesh.faceIndices[corner], mesh.faceIndices[corner + k], mesh.faceIndices[corner + k + 1]});
+    }
+    corner += n;
+  }
+  if (triangles.empty()) throw InputError({source, 0, 0, ""}, "curvature needs a mesh with at least one face");
+  const CurvatureField field = estimateCurvature(mesh.positions, triangles, options);
+
+  auto setScalar = [&](const char* name, const std::vector<double>& values) {
+    if (values.empty()) return;
+    VertexAttribute a{name, 1, std::vector<float>(values.begin(), values.end())};
+    for (VertexAttribute& existing : mesh.vertexAttributes) {
+      if (existing.name == a.name) {
+        existing = std::move(a);
+        return;
+      }
+    }
+    mesh.vertexAttributes.push_back(std::move(a));
+  };
+  auto setVector = [&](const char* name, const std::vector<Vec3f>& values) {
+    if (values.empty()) return;
+    VertexAttribute a{name, 3, {}};
+    a.values.reserve(3 * values.size());
+    for (const Vec3f& v : values) a.values.insert(a.values.end(), {v.x, v.y, v.z});
+    for (VertexAttribute& existing : mesh.vertexAttributes) {
+      if (existing.name == a.name) {
+        existing = std::move(a);
+        return;
+      }
+    }
+    mesh.vertexAttributes.push_back(std::move(a));
+  };
+  setScalar(curvature_names::kMean, field.meanCurvature);
+  setScalar(curvature_names::kGaussian, field.gaussianCurvature);
+  setScalar(curvature_names::kAbsMean, field.absMeanCurvature);
+  setScalar(curvature_names::kK1, field.k1);
+  setScalar(curvature_names::kK2, field.k2);
+  setVector(curvature_names::kDir1, field.dir1);
+  setVector(curvature_names::kDir2, field.dir2);
+  setVector(curvature_names::kAffineNormal, field.affineNormal);
+  setScalar(curvature_names::kAffineMean, field.affineMeanCurvature);
+  setScalar(curvature_names::kAffineGaussian, field.affineGaussianCurvature);
+  setScalar(curvature_names::kAffineK1, field.affineK1);
+  setScalar(curvature_names::kAffineK2, field.affineK2);
+  setScalar(curvature_names::kValid, std::vector<double>(field.valid.begin(), field.valid.end()));
+}
+
+}  // namespace geri
