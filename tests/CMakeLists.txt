@@ -18,6 +18,7 @@ add_executable(geri_tests
   geometry/test_pipeline.cpp
   geometry/test_simplify.cpp
   geometry/test_surface_compare.cpp
+  geometry/test_curvature.cpp
   test_compare.cpp
   compare/test_flip.cpp
 )
@@ -27,7 +28,7 @@ target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 geri_target_defaults(geri_tests)
 
-foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output compare flip subdivide butterfly mesh_write pipeline surface_compare simplify)
+foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature)
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()
