@@ -83,3 +83,9 @@ set_tests_properties(cli.mesh.simplify PROPERTIES LABELS cli PASS_REGULAR_EXPRES
 geri_cli_mesh_bad(simplify-two-targets "exactly one of"
                   simplify ${MESHES}/bunny.off ${CLI_OUT}/never.ply --ratio 0.5 --target-faces 10)
 geri_cli_mesh_bad(compare-missing "nothing.off: mesh file does not exist" compare ${MESHES}/bunny.off ${MESHES}/nothing.off)
+add_test(NAME cli.mesh.curvature COMMAND geri mesh curvature ${MESHES}/bunny.off ${CLI_OUT}/bunny-curvature.ply --affine)
+set_tests_properties(cli.mesh.curvature PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "curvature \\(fit, 2-ring, affine\\): 6966 -> 6966 faces")
+geri_cli_mesh_bad(curvature-to-obj "bunny.obj: per-vertex attributes \\(mean_curvature, ...\\) can only be written to PLY"
+                  curvature ${MESHES}/bunny.off ${CLI_OUT}/bunny.obj)
+geri_cli_mesh_bad(curvature-rings "rings: value 3 is out of range; expected 1 to 2"
+                  curvature ${MESHES}/bunny.off ${CLI_OUT}/never.ply --rings 3)

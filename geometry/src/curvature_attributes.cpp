@@ -46,8 +46,23 @@ void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const
     }
     mesh.vertexAttributes.push_back(std::move(a));
   };
-  setScalar(curvature_names::kMean, field.meanCurvature);
-  setScalar(curvature_names::kGaussian, field.gaussianCurvature);
+  // mean_curvature and gaussian_curvature come from the principal curvatures where those were
+  // estimated (the fit converges on irregular meshes, the one-ring formulas do not); the
+  // one-ring values stay available under their own names.
+  if (!field.k1.empty()) {
+    std::vector<double> mean(field.k1.size()), gaussian(field.k1.size());
+    for (size_t v = 0; v < mean.size(); ++v) {
+      mean[v] = 0.5 * (field.k1[v] + field.k2[v]);
+      gaussian[v] = field.k1[v] * field.k2[v];
+    }
+    setScalar(curvature_names::kMean, mean);
+    setScalar(curvature_names::kGaussian, gaussian);
+    setScalar(curvature_names::kDiscreteMean, field.meanCurvature);
+    setScalar(curvature_names::kDiscreteGaussian, field.gaussianCurvature);
+  } else {
+    setScalar(curvature_names::kMean, field.meanCurvature);
+    setScalar(curvature_names::kGaussian, field.gaussianCurvature);
+  }
   setScalar(curvature_names::kAbsMean, field.absMeanCurvature);
   setScalar(curvature_names::kK1, field.k1);
   setScalar(curvature_names::kK2, field.k2);

@@ -57,8 +57,10 @@ CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std:
 // The attribute names annotateCurvature() stores (fixed: users, scene files and tools rely on
 // them). Vectors have 3 components; curvature_valid is 1 or 0.
 namespace curvature_names {
-inline constexpr const char* kMean = "mean_curvature";
-inline constexpr const char* kGaussian = "gaussian_curvature";
+inline constexpr const char* kMean = "mean_curvature";          // (k1 + k2)/2 when k1, k2 are estimated
+inline constexpr const char* kGaussian = "gaussian_curvature";  // k1·k2 when k1, k2 are estimated
+inline constexpr const char* kDiscreteMean = "discrete_mean_curvature";          // cotangent H (with k1, k2)
+inline constexpr const char* kDiscreteGaussian = "discrete_gaussian_curvature";  // angle-defect K (with k1, k2)
 inline constexpr const char* kAbsMean = "abs_mean_curvature";
 inline constexpr const char* kK1 = "k1";
 inline constexpr const char* kK2 = "k2";
