@@ -79,19 +79,8 @@ CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std:
         if (!hasArea[v]) continue;
         const double area = mesh.vertexAreas[v];
         const bool boundary = mesh.boundary[v] != 0;
-        // The cotangent Laplacian Δx = (1/2S) Σ (cot α + cot β)(x_j − x_i) = −2H·n (Meyer et al. 2003,
-        // Eq. 8), gathered per corner: the edge to the next corner is opposite the previous one.
-        Vec3d laplacian;
-        const Vec3d x = mesh.position(uint32_t(v));
-        for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
-          const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
-          const TriangleGeometry g = mesh.triangle(t);
-          if (g.degenerate()) continue;
-          const uint32_t next = mesh.triangles[3 * t + (j + 1) % 3], prev = mesh.triangles[3 * t + (j + 2) % 3];
-          laplacian += (mesh.position(next) - x) * g.cotangent[(j + 2) % 3];
-          laplacian += (mesh.position(prev) - x) * g.cotangent[(j + 1) % 3];
-        }
-        laplacian = laplacian * (0.5 / area);
+        // The cotangent Laplacian Δx = (1/2S) Σ (cot α + cot β)(x_j − x_i) = −2H·n (Meyer et al. 2003, Eq. 8).
+        const Vec3d laplacian = mesh.meanCurvatureNormals[v] * (1 / area);
         const double along = dot(laplacian, mesh.vertexNormals[v]);
         // Inside: ½‖Δx‖ signed by the normal. On a boundary Δx also has a large tangential part
         // (the missing triangles), so only its normal part −½⟨Δx, n⟩ is used.

@@ -131,6 +131,9 @@ struct CurvatureMesh {
   // the integral absolute mean curvature ¼ Σ ‖e‖·|β| over the vertex's manifold edges.
   std::vector<double> vertexAreas, angleSums, integralAbsMean;
   std::vector<Vec3d> vertexNormals;
+  // Σ ½(cot α_ij + cot β_ij)(x_j − x_i), S times the cotangent Laplacian of the position (Meyer
+  // et al. 2003, Eq. 8); only with the angle sums.
+  std::vector<Vec3d> meanCurvatureNormals;
 
   Vec3d position(uint32_t v) const { return Vec3d(points[v]); }
   TriangleGeometry triangle(size_t t) const {

@@ -120,6 +120,18 @@ TriangleGeometry triangleGeometry(const Vec3d& p0, const Vec3d& p1, const Vec3d&
 
 namespace {
 
+// The angle between unit vectors a and b: 2·asin(‖a − b‖/2), by its series where that is short
+// enough to be exact in double precision (the dihedral angles of fine meshes), else by atan2.
+double angleBetweenUnit(const Vec3d& a, const Vec3d& b) {
+  const double x = 0.5 * length(a - b);
+  if (x < 0.03) {
+    // asin x = x + x³/6 + 3x⁵/40 + 5x⁷/112 + 35x⁹/1152 + O(x¹¹), the rest below 1e-18·x here.
+    const double x2 = x * x;
+    return 2 * x * (1 + x2 * (1.0 / 6 + x2 * (3.0 / 40 + x2 * (5.0 / 112 + x2 * (35.0 / 1152)))));
+  }
+  return std::atan2(length(cross(a, b)), dot(a, b));
+}
+
 // The other two vertices of each of v's triangles, as (neighbour, local triangle) pairs sorted by
 // neighbour: a neighbour appearing once is across a boundary edge, twice across a manifold edge.
 void edgeSides(const CurvatureMesh& mesh, uint32_t v, std::vector<std::pair<uint32_t, uint32_t>>& sides) {
@@ -173,14 +185,18 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
   mesh.angleSums.resize(vertexCount);
   mesh.integralAbsMean.resize(vertexCount);
   mesh.vertexNormals.resize(vertexCount);
+  if (integrals) mesh.meanCurvatureNormals.resize(vertexCount);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 1024), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<std::pair<uint32_t, uint32_t>> sides;
     std::vector<Vec3d> faceNormals;
     for (size_t vi = r.begin(); vi < r.end(); ++vi) {
       const uint32_t v = uint32_t(vi);
       const Vec3d x = mesh.position(v);
-      Vec3d normal;
-      double area = 0, angles = 0;
+      Vec3d normal, laplacian;
+      double area = 0;
+      // Σα as the argument of Π (cos α, sin α), counting the half-turns: one atan2 per vertex.
+      double turnRe = 1, turnIm = 0;
+      int turns = 0;
       faceNormals.clear();
       for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
         const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
@@ -190,9 +206,17 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
         const uint32_t next = triangles[3 * t + (j + 1) % 3], prev = triangles[3 * t + (j + 2) % 3];
         const Vec3d e1 = mesh.position(next) - x, e2 = mesh.position(prev) - x;
         area += g.cornerArea[j];
-        if (integrals) angles += std::atan2(2 * g.area, dot(e1, e2));
         const double l = dot(e1, e1) * dot(e2, e2);
         normal += g.normal * (2 * g.area / l);  // e1 × e2 / (|e1|²|e2|²)
+        if (integrals) {
+          const double inverse = 1 / std::sqrt(l), cosine = dot(e1, e2) * inverse, sine = 2 * g.area * inverse;
+          const double re = turnRe * cosine - turnIm * sine, im = turnRe * sine + turnIm * cosine;
+          if (turnIm >= 0 && im < 0) ++turns;  // each α < π, so only this crossing of −1 wraps
+          turnRe = re;
+          turnIm = im;
+          // Σ ½(cot α + cot β)(x_j − x_i): the edge to the next corner is opposite the previous one.
+          laplacian += e1 * (0.5 * g.cotangent[(j + 2) % 3]) + e2 * (0.5 * g.cotangent[(j + 1) % 3]);
+        }
       }
       edgeSides(mesh, v, sides);
       uint32_t count = 0;
@@ -205,10 +229,8 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
         if (j - i == 2 && integrals) {
           const Vec3d& n1 = faceNormals[sides[i].second];
           const Vec3d& n2 = faceNormals[sides[i + 1].second];
-          if (dot(n1, n1) > 0 && dot(n2, n2) > 0) {
-            const double beta = std::atan2(length(cross(n1, n2)), dot(n1, n2));
-            absMean += 0.25 * length(mesh.position(sides[i].first) - x) * beta;
-          }
+          if (dot(n1, n1) > 0 && dot(n2, n2) > 0)
+            absMean += 0.25 * length(mesh.position(sides[i].first) - x) * angleBetweenUnit(n1, n2);
         } else if (j - i == 1) {
           boundary = true;  // (three or more triangles: a non-manifold edge, which adds nothing)
         }
@@ -217,9 +239,10 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
       mesh.ringStart[v + 1] = count;
       mesh.boundary[v] = boundary ? 1 : 0;
       mesh.vertexAreas[v] = area;
-      mesh.angleSums[v] = angles;
+      mesh.angleSums[v] = integrals ? std::atan2(turnIm, turnRe) + 2 * M_PI * turns : 0;
       mesh.integralAbsMean[v] = absMean;
       mesh.vertexNormals[v] = normalizedOrZero(normal);
+      if (integrals) mesh.meanCurvatureNormals[v] = laplacian;
     }
   });
   for (size_t v = 0; v < vertexCount; ++v) mesh.ringStart[v + 1] += mesh.ringStart[v];

@@ -12,40 +12,69 @@
 
 namespace geri {
 
-// The estimator behind k1, k2, dir1, dir2 (and the signed H and K reported with them).
+// The estimator behind k1, k2, dir1, dir2. The signed meanCurvature and gaussianCurvature are the
+// discrete ones whichever is chosen; the estimator's H and K are (k1 + k2)/2 and k1·k2.
 enum class PrincipalCurvatureMethod {
   Tensor,  // Rusinkiewicz 2004, "Estimating curvatures and their derivatives on triangle meshes"
-  Fit,     // least-squares fit over the neighbourhood (see curvature.cpp); the default
+  // The default: a least-squares height function over `rings` rings in the frame of the vertex
+  // normal (quadric plus cubic terms, where there are 12 or more neighbours), curvatures from the
+  // fitted graph's fundamental forms. Keeps converging on irregular meshes, where one-ring
+  // estimators stall (see curvature_fit.cpp).
+  Fit,
 };
 
+// Signs: curvatures are positive where the surface bends away from the side its triangles face
+// (counter-clockwise winding seen from that side), so a sphere of radius r with outward-facing
+// triangles has H = k1 = k2 = +1/r and K = 1/r². S below is the vertex's mixed Voronoi area
+// (Meyer, Desbrun, Schröder & Barr 2003, §3.3: Voronoi shares of non-obtuse triangles, halves and
+// quarters of obtuse ones), which tiles the mesh exactly.
 struct CurvatureOptions {
   bool discrete = true;    // gaussian, mean (cotangent), abs_mean (dihedral), abs_principal_sum
   bool principal = true;   // k1, k2, dir1, dir2
   bool affine = false;     // affine normal, shape operator and curvatures (needs K > 0)
   PrincipalCurvatureMethod method = PrincipalCurvatureMethod::Fit;
-  int rings = 2;                // neighbourhood of the fitting estimator and the affine normal: 1 or 2
-  int smoothingIterations = 0;  // rounds of area-weighted one-ring averaging of the scalar fields
+  // Neighbourhood of the fitting estimator and of the affine normal: 1 or 2 rings (a vertex with
+  // fewer than 5 neighbours in one ring is fitted over two).
+  int rings = 2;
+  // Rounds of area-weighted averaging of each scalar field over the vertex and its one-ring (among
+  // vertices where the field is defined). It removes noise but, on irregular meshes, adds an error
+  // of the order of the edge length times the field's gradient.
+  int smoothingIterations = 0;
 };
 
 // One entry per vertex in every vector that was computed (empty otherwise). Curvatures are in
 // inverse model units (Gaussian ones squared); unit vectors are in model space.
 struct CurvatureField {
-  // Discrete estimators (Meyer, Desbrun, Schröder & Barr 2003; mixed Voronoi areas).
+  // Discrete estimators (Meyer, Desbrun, Schröder & Barr 2003; mixed Voronoi areas S).
   std::vector<double> gaussianCurvature;   // (2π − Σα)/S inside, (π − Σα)/S on a boundary
-  std::vector<double> meanCurvature;       // signed, from the cotangent Laplacian, + where convex
-  std::vector<double> absMeanCurvature;    // (¼ Σ ‖e‖·|β|)/S: ∫|H| only where H keeps its sign
+  // Signed, from the cotangent Laplacian Δx = −2H·n: ½‖Δx‖ with the sign of −⟨Δx, n⟩ for the
+  // vertex normal n (on a boundary, where Δx also has a tangential part, −½⟨Δx, n⟩).
+  std::vector<double> meanCurvature;
+  // (¼ Σ ‖e‖·|β|)/S over the vertex's manifold edges, β the dihedral angle: |H| where the surface
+  // is convex (K > 0); on saddles it measures something else (too large), so use it only there.
+  std::vector<double> absMeanCurvature;
   std::vector<double> absPrincipalSum;     // |κ1| + |κ2| from the two above (Kim, Kim & Lee 2002)
-  // Principal curvatures k1 ≥ k2 and their directions (tangent, unit, dir1 ⟂ dir2).
+  // Principal curvatures k1 ≥ k2 and their directions (tangent, unit, dir1 ⟂ dir2). Undefined
+  // where the fit has fewer than 6 points (the vertex and 5 others) or the vertex no triangle.
   std::vector<double> k1, k2;
   std::vector<Vec3f> dir1, dir2;
-  // Affine-invariant structures (Vieira, Martinez, Andrade & Lewiner): the Blaschke normal ξ,
-  // H_a = ½ tr S_a, K_a = det S_a and the affine principal curvatures.
+  // Affine-invariant structures (Vieira, Martinez, Andrade & Lewiner, "Estimating affine-invariant
+  // structures on triangle meshes"): the Blaschke normal ξ, H_a = ½ tr S_a, K_a = det S_a and the
+  // affine principal curvatures affineK1 ≥ affineK2 (eigenvalues of the affine shape operator
+  // S_a w = −D_w ξ, not symmetric in general; a negative discriminant, which only discretisation
+  // noise near umbilics gives, reads as an umbilic). From the co-normal ν = K^(−1/4)·N with K = k1·k2
+  // of the principal estimator and N the unit normal on the surface's convex side, so ξ points to
+  // that side (inwards on a sphere or ellipsoid, whichever way the triangles face): on a sphere of
+  // radius r about c, ξ = −r^(−3/2)·(x − c), H_a = r^(−3/2), K_a = r^(−3). Undefined (0, and
+  // valid = 0) where K ≤ 0, on boundary vertices and where a neighbour lacks ξ.
   std::vector<Vec3f> affineNormal;
   std::vector<double> affineMeanCurvature, affineGaussianCurvature, affineK1, affineK2;
   // 1 where every computed field is defined at the vertex; 0 where some is not (for example the
   // affine ones where K ≤ 0, or isolated vertices). Undefined values are 0, never NaN.
   std::vector<uint8_t> valid;
-  // ∫|κ1| + |κ2| and (∫ κ1² + κ2²)^½ over the mesh (the L1 and L2 norms of principal curvature).
+  // ∫|κ1| + |κ2| and (∫ κ1² + κ2²)^½ over the mesh (the L1 and L2 norms of principal curvature),
+  // as Σ S·(...) over the vertices where defined: from k1, k2 if computed, else from the discrete
+  // fields (absPrincipalSum and 4H² − 2K).
   double principalL1 = 0, principalL2 = 0;
 };
 
