@@ -60,15 +60,18 @@ AffineField affineStructures(const CurvatureMesh& mesh, const PrincipalField& pr
       const uint32_t v = uint32_t(vi);
       if (!elliptic[v]) continue;
       gatherNeighbourhood(mesh, v, rings, scratch.neighbourhood, scratch.neighbours);
-      // The first ringCount neighbours are the one-ring: sum the areas of the triangles on each edge.
+      // The first ringSize neighbours are the one-ring, in increasing order: sum the areas of the
+      // triangles on each edge.
       const uint32_t ringSize = mesh.ringSize(v);
       scratch.edgeArea.assign(ringSize, 0.0);
+      const auto ringBegin = scratch.neighbours.begin(), ringEnd = ringBegin + ringSize;
       for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
         const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
         const double area = mesh.triangle(t).area;
-        for (uint32_t other : {triangles[3 * t + (j + 1) % 3], triangles[3 * t + (j + 2) % 3]})
-          for (uint32_t k = 0; k < ringSize; ++k)
-            if (scratch.neighbours[k] == other) scratch.edgeArea[k] += area;
+        for (uint32_t other : {triangles[3 * t + (j + 1) % 3], triangles[3 * t + (j + 2) % 3]}) {
+          const auto at = std::lower_bound(ringBegin, ringEnd, other);
+          if (at != ringEnd && *at == other) scratch.edgeArea[size_t(at - ringBegin)] += area;
+        }
       }
       const Vec3d& nu = conormal[v];
       const double nu2 = dot(nu, nu);

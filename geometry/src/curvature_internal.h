@@ -118,7 +118,7 @@ TriangleGeometry triangleGeometry(const Vec3d& p0, const Vec3d& p1, const Vec3d&
 // quantities are recomputed where needed rather than stored: on large meshes, touching fresh
 // memory costs more than the arithmetic. Corner c is corner c % 3 of triangle c / 3. Vertex v's
 // corners are corners[cornerStart[v] .. cornerStart[v + 1]), its one-ring neighbours
-// ring[ringStart[v] .. ringStart[v + 1]).
+// ring[ringStart[v] .. ringStart[v + 1]), in increasing order.
 struct CurvatureMesh {
   size_t vertexCount = 0, triangleCount = 0;
   const Vec3f* points = nullptr;
@@ -160,7 +160,8 @@ struct NeighbourhoodScratch {
 };
 
 // The neighbourhood of vertex v within `rings` rings (1, 2, ...), without v itself, ordered by
-// ring and then by the mesh's adjacency (so the same for every thread count).
+// ring and then by the mesh's adjacency (so the same for every thread count); the one-ring comes
+// first, in increasing vertex order.
 void gatherNeighbourhood(const CurvatureMesh& mesh, uint32_t v, int rings, NeighbourhoodScratch& scratch,
                          std::vector<uint32_t>& out);
 

@@ -143,7 +143,11 @@ void edgeSides(const CurvatureMesh& mesh, uint32_t v, std::vector<std::pair<uint
     sides.emplace_back(next, i - mesh.cornerStart[v]);
     sides.emplace_back(prev, i - mesh.cornerStart[v]);
   }
-  // Insertion sort: a handful of entries.
+  if (sides.size() > 32) {
+    std::sort(sides.begin(), sides.end());
+    return;
+  }
+  // Insertion sort: usually a dozen entries.
   for (size_t i = 1; i < sides.size(); ++i)
     for (size_t j = i; j > 0 && sides[j] < sides[j - 1]; --j) std::swap(sides[j], sides[j - 1]);
 }

@@ -360,6 +360,45 @@ TEST_SUITE("curvature") {
     CHECK(f.k2[centre] == doctest::Approx(-1).epsilon(0.02));
   }
 
+  TEST_CASE("a UV sphere: poles of valence 200 among slivers") {
+    // Latitude–longitude sphere of radius 1: 200 segments, 60 rings, two pole vertices.
+    const int segments = 200, rings = 60;
+    std::vector<Vec3f> positions = {{0, 0, 1}, {0, 0, -1}};
+    for (int i = 1; i < rings; ++i)
+      for (int j = 0; j < segments; ++j) {
+        const double theta = M_PI * i / rings, phi = 2 * M_PI * j / segments;
+        positions.push_back(geri::curvature_detail::toVec3f(
+            Vec3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta))));
+      }
+    auto at = [&](int i, int j) { return uint32_t(2 + (i - 1) * segments + (j % segments)); };
+    std::vector<uint32_t> triangles;
+    for (int j = 0; j < segments; ++j) {
+      triangles.insert(triangles.end(), {0, at(1, j), at(1, j + 1)});
+      triangles.insert(triangles.end(), {1, at(rings - 1, j + 1), at(rings - 1, j)});
+      for (int i = 1; i + 1 < rings; ++i)
+        triangles.insert(triangles.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+    CurvatureOptions o;
+    o.affine = true;
+    for (PrincipalCurvatureMethod method : {PrincipalCurvatureMethod::Fit, PrincipalCurvatureMethod::Tensor}) {
+      o.method = method;
+      CAPTURE(int(method));
+      const CurvatureField f = estimateCurvature(positions, triangles, o);
+      CHECK(allFinite(f));
+      for (uint32_t pole : {0u, 1u}) {
+        CHECK(f.valid[pole] == 1);
+        CHECK(f.k1[pole] == doctest::Approx(1).epsilon(0.01));
+        CHECK(f.k2[pole] == doctest::Approx(1).epsilon(0.01));
+        CHECK(f.meanCurvature[pole] == doctest::Approx(1).epsilon(0.01));
+        CHECK(f.gaussianCurvature[pole] == doctest::Approx(1).epsilon(0.01));
+      }
+      double error = 0;
+      for (size_t v = 0; v < positions.size(); ++v) error += std::abs(0.5 * (f.k1[v] + f.k2[v]) - 1);
+      // Edges of π/60 along the meridians: the fit's O(h²) error is ~2e-3 there.
+      CHECK(error / double(positions.size()) < 4e-3);
+    }
+  }
+
   TEST_CASE("principal directions follow the torus' tube and its circles") {
     const SurfaceMesh& mesh = fixture(Surface::Torus, Layout::Jittered, 16000);
     for (PrincipalCurvatureMethod method : {PrincipalCurvatureMethod::Fit, PrincipalCurvatureMethod::Tensor}) {
