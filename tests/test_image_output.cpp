@@ -1,4 +1,6 @@
 #include "geri/imageio/image_io.h"
+#include "geri/core/colormap.h"
+#include "geri/core/srgb.h"
 
 #include <OpenImageIO/imageio.h>
 #include <doctest/doctest.h>
@@ -65,6 +67,26 @@ TEST_SUITE("image_output") {
     size_t entries = 0;
     for (const auto& e : fs::directory_iterator(dir)) entries += 1 + 0 * e.is_regular_file();
     CHECK(entries == 1);
+  }
+
+  TEST_CASE("a colour-bar legend shows the map bottom to top, with dark labels on white") {
+    const Image bar = colourBarImage(Colormap::Diverging, -2.0f, 2.0f, "mean_curvature");
+    REQUIRE(bar.channelNames == std::vector<std::string>{"R", "G", "B"});
+    auto pixel = [&](int x, int y) {
+      const float* p = &bar.pixels[(size_t(y) * size_t(bar.width) + size_t(x)) * 3];
+      return Vec3f(p[0], p[1], p[2]);
+    };
+    // The bar's column: its top is the map's end (red), its bottom the start (blue), both as sRGB.
+    const Vec3f top = pixel(30, 44), bottom = pixel(30, bar.height - 20);
+    const Vec3f red = colormapColour(Colormap::Diverging, 1), blue = colormapColour(Colormap::Diverging, 0);
+    CHECK(top.x == doctest::Approx(srgbFromLinear(red.x)).epsilon(0.01));
+    CHECK(bottom.z == doctest::Approx(srgbFromLinear(blue.z)).epsilon(0.01));
+    CHECK(pixel(bar.width - 1, bar.height - 1).x == 1.0f);  // white margin
+    // The labels are drawn: somewhere right of the bar is dark.
+    float darkest = 1;
+    for (int y = 0; y < bar.height; ++y)
+      for (int x = 60; x < bar.width; ++x) darkest = std::min(darkest, pixel(x, y).x);
+    CHECK(darkest < 0.3f);
   }
 
   TEST_CASE("preview tone curve: identity below the shoulder, monotone, bounded") {

@@ -235,7 +235,7 @@ class SceneLoader {
     node.expectObject();
     for (auto it = node.value().begin(); it != node.value().end(); ++it) {
       const Node m = node.member(it.key());
-      ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "visualize", "range", "colormap"});
+      ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "visualize", "range", "colormap", "legend"});
       o.finish();
       Material mat;
       mat.name = it.key();
@@ -259,9 +259,11 @@ class SceneLoader {
           if (!(mat.visualize.low < mat.visualize.high)) r->fail("expected low < high");
           explicitRange_.insert(int(scene.materials.size()));
         }
+        if (auto l = o.optional("legend")) mat.visualize.legend = resolve(l->nonEmptyString());
       } else {
         if (o.has("range")) m.member("range").fail("\"range\" belongs to a \"visualize\" material");
         if (o.has("colormap")) m.member("colormap").fail("\"colormap\" belongs to a \"visualize\" material");
+        if (o.has("legend")) m.member("legend").fail("\"legend\" belongs to a \"visualize\" material");
       }
       materialIndex_[mat.name] = int(scene.materials.size());
       scene.materials.push_back(mat);

@@ -59,6 +59,14 @@ int runRender(const RenderArguments& args) {
       std::fprintf(stderr, "geri: %s: %s: %zu -> %zu faces in %.3f s\n", g.object.c_str(), g.report.op.c_str(),
                    g.report.facesIn, g.report.facesOut, g.report.seconds);
 
+  // Legends are drawn before the render, so that a missing font fails before any output.
+  std::vector<std::pair<std::string, Image>> legends;
+  for (const Material& m : scene.materials) {
+    const Visualization& v = m.visualize;
+    if (!v.attribute.empty() && !v.legend.empty())
+      legends.push_back({v.legend, colourBarImage(v.colormap, v.low, v.high, v.attribute)});
+  }
+
   ProgressReporter progress("render", ProgressReporter::styleFor(args.quiet));
   RenderOptions options;
   if (args.threads) options.threads = *args.threads;
@@ -68,11 +76,13 @@ int runRender(const RenderArguments& args) {
 
   writeExr(image, scene.render.output, scene.render.pixelType);
   if (!scene.render.preview.empty()) writePreview(image, scene.render.preview);
+  for (const auto& [path, legend] : legends) writeDisplayImage(legend, path);
   if (!args.quiet) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", scene.render.output.c_str(), image.width,
                  image.height, scene.render.spp, formatDuration(seconds).c_str());
     if (!scene.render.preview.empty()) std::fprintf(stderr, "geri: wrote %s\n", scene.render.preview.c_str());
+    for (const auto& legend : legends) std::fprintf(stderr, "geri: wrote %s\n", legend.first.c_str());
   }
   return 0;
 }

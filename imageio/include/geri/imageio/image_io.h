@@ -23,6 +23,12 @@ void writeDisplayImage(const Image& display, const std::string& path);
 // tone-mapped by displayFromLinear().
 void writePreview(const Image& image, const std::string& path);
 
+// A colour-bar legend for a false-colour view: the map from `low` (bottom) to `high` (top)
+// with five labelled ticks and `title` above, display-encoded for writeDisplayImage(). Labels
+// use the DejaVu Sans font (Debian's fonts-dejavu-core); throws RuntimeError when they cannot
+// be drawn.
+Image colourBarImage(Colormap map, float low, float high, const std::string& title);
+
 // How the values of an image file relate to light.
 enum class PixelEncoding {
   Linear,  // floating-point files (EXR, HDR...): scene-linear values

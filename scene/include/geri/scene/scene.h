@@ -49,6 +49,7 @@ struct Visualization {
   std::string attribute;  // empty: an ordinary material
   Colormap colormap = Colormap::Diverging;
   float low = 0, high = 1;
+  std::string legend;  // a colour-bar image to write beside the render (resolved path), or empty
 };
 
 struct Material {
