@@ -230,71 +230,9 @@ NearestPoint TriangleBvh::nearest(const Vec3d& p) const {
 
 std::vector<double> vertexAbsoluteCurvatures(const std::vector<Vec3f>& positions,
                                              const std::vector<uint32_t>& triangles) {
-  const size_t vertexCount = positions.size(), triangleCount = triangles.size() / 3;
-  std::vector<double> area(vertexCount, 0.0), angleSum(vertexCount, 0.0), meanSum(vertexCount, 0.0);
-  std::vector<char> boundary(vertexCount, 0);
-  std::vector<Vec3d> unitNormals(triangleCount);
-  std::vector<std::array<double, 3>> cornerAngles(triangleCount);
-  std::vector<double> triangleAreas(triangleCount);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, triangleCount, 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t t = r.begin(); t < r.end(); ++t) {
-      const uint32_t* v = &triangles[t * 3];
-      const Vec3d p[3] = {Vec3d(positions[v[0]]), Vec3d(positions[v[1]]), Vec3d(positions[v[2]])};
-      const Vec3d n = cross(p[1] - p[0], p[2] - p[0]);
-      const double l = length(n);
-      unitNormals[t] = l > 0 ? n * (1 / l) : Vec3d();
-      triangleAreas[t] = l / 2;
-      for (int j = 0; j < 3; ++j) {
-        const Vec3d e1 = p[(j + 1) % 3] - p[j], e2 = p[(j + 2) % 3] - p[j];
-        cornerAngles[t][j] = std::atan2(length(cross(e1, e2)), dot(e1, e2));
-      }
-    }
-  });
-  // Accumulated in triangle order, so the sums are the same for any thread count.
-  for (size_t t = 0; t < triangleCount; ++t)
-    for (size_t j = 0; j < 3; ++j) {
-      const uint32_t v = triangles[t * 3 + j];
-      angleSum[v] += cornerAngles[t][j];
-      area[v] += triangleAreas[t] / 3;
-    }
-
-  // Edges as (lower vertex, higher vertex, triangle), sorted so each edge's triangles are adjacent.
-  struct EdgeUse {
-    uint32_t lo, hi, triangle;
-    bool operator<(const EdgeUse& o) const {
-      return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : triangle < o.triangle);
-    }
-  };
-  std::vector<EdgeUse> edges(triangleCount * 3);
-  for (size_t t = 0; t < triangleCount; ++t)
-    for (size_t j = 0; j < 3; ++j) {
-      const uint32_t s = triangles[t * 3 + j], e = triangles[t * 3 + (j + 1) % 3];
-      edges[t * 3 + j] = {std::min(s, e), std::max(s, e), uint32_t(t)};
-    }
-  tbb::parallel_sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i + 1;
-    while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
-    const uint32_t lo = edges[i].lo, hi = edges[i].hi;
-    if (j - i == 1) {
-      boundary[lo] = boundary[hi] = 1;
-    } else if (j - i == 2) {
-      // Non-manifold edges (three or more triangles) have no single dihedral angle; they add nothing.
-      const Vec3d& n1 = unitNormals[edges[i].triangle];
-      const Vec3d& n2 = unitNormals[edges[i + 1].triangle];
-      const double beta = std::atan2(length(cross(n1, n2)), dot(n1, n2));
-      const double contribution = 0.25 * length(Vec3d(positions[hi]) - Vec3d(positions[lo])) * beta;
-      meanSum[lo] += contribution;
-      meanSum[hi] += contribution;
-    }
-    i = j;
-  }
-
-  std::vector<double> curvature(vertexCount, 0.0);
-  for (size_t v = 0; v < vertexCount; ++v) {
-    curvature[v] = absolutePrincipalCurvatureSum(angleSum[v], boundary[v] != 0, meanSum[v], area[v]);
-  }
-  return curvature;
+  CurvatureOptions options;
+  options.principal = false;  // the discrete integrals are all |κ1| + |κ2| needs
+  return estimateCurvature(positions, triangles, options).absPrincipalSum;
 }
 
 }  // namespace surface_compare_detail

@@ -81,12 +81,8 @@ class TriangleBvh {
   std::vector<Vec3f> corners_;    // 3 per slot of order_, so a leaf reads contiguous memory
 };
 
-// Per-vertex discrete |κ1|+|κ2| of a triangle mesh: Gaussian curvature by angle defect
-// (2π − Σα, or π − Σα on the boundary) and absolute mean curvature ¼Σ‖e‖|β| over incident
-// edges (β the dihedral angle), both per vertex area (a third of the incident triangles' areas)
-// (Meyer, Desbrun, Schröder & Barr 2003, "Discrete differential-geometry operators for
-// triangulated 2-manifolds"; Cohen-Steiner & Morvan 2003). Then |κ1|+|κ2| = 2|H| where K ≥ 0,
-// else 2√(H² − K). Vertices without triangles get 0.
+// Per-vertex discrete |κ1|+|κ2| of a triangle mesh (the curvature module's absPrincipalSum:
+// angle defect and dihedral |H| over mixed Voronoi areas). Vertices without triangles get 0.
 std::vector<double> vertexAbsoluteCurvatures(const std::vector<Vec3f>& positions,
                                              const std::vector<uint32_t>& triangles);
 
