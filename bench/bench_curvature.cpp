@@ -7,7 +7,11 @@
 //   tensor    (k1 + k2)/2 and k1·k2 of the Rusinkiewicz estimator
 //   fit1/fit2 the same of the height-function fit over 1 and 2 rings
 // Time: seconds per million vertices of the whole estimateCurvature call with only that set
-// switched on, best of a few repeats, on 1 and on 2 threads (tbb::global_control).
+// switched on (and of the default call, discrete + fit2), best of a few interleaved repeats, on 1
+// and on 2 threads (tbb::global_control). Other work on the machine shows in them: the load
+// average is printed at the start and the end.
+// Floor: positions are floats, whose rounding (~3e-8 at unit scale) bounds every estimator's
+// error from below by ~ε/h² — visible from ~64k vertices on the regular meshes.
 // Affine: E_ξ = mean ‖ξ(A·M) − A·ξ(M)‖ / ‖A·ξ(M)‖ and E_Ka = mean |K_a(A·M) − K_a(M)| / |K_a(M)|
 // for equi-affine maps A of growing spectral radius, and the errors against the closed forms.
 //
@@ -23,6 +27,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace geri;
@@ -34,6 +39,7 @@ namespace {
 struct Config {
   const char* name;
   CurvatureOptions options;
+  bool errors = true;  // false: timed only
 };
 
 std::vector<Config> configs() {
@@ -48,7 +54,7 @@ std::vector<Config> configs() {
   CurvatureOptions fit2;
   fit2.discrete = false;
   fit2.rings = 2;
-  return {{"one-ring", oneRing}, {"tensor", tensor}, {"fit1", fit1}, {"fit2", fit2}};
+  return {{"one-ring", oneRing}, {"tensor", tensor}, {"fit1", fit1}, {"fit2", fit2}, {"default", {}, false}};
 }
 
 struct Errors {
@@ -75,15 +81,42 @@ Errors errorsOf(const SurfaceMesh& mesh, const CurvatureField& field) {
   return e;
 }
 
-double secondsPerMillion(const SurfaceMesh& mesh, const CurvatureOptions& options, int threads, int repeats) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  double best = 1e300;
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = Clock::now();
-    const CurvatureField field = estimateCurvature(mesh.positions, mesh.triangles, options);
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
-  }
-  return best * 1e6 / double(mesh.positions.size());
+// Best wall-clock seconds per million vertices of each configuration on 1 and on 2 threads, the
+// repeats interleaved (configuration, thread count) so a change in the machine's load while the
+// benchmark runs touches all of them alike.
+void timeConfigs(const SurfaceMesh& mesh, const std::vector<Config>& sets, int repeats, std::vector<double>& one,
+                 std::vector<double>& two) {
+  one.assign(sets.size(), 1e300);
+  two.assign(sets.size(), 1e300);
+  for (int r = 0; r < repeats; ++r)
+    for (int threads : {1, 2}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+      for (size_t i = 0; i < sets.size(); ++i) {
+        const auto start = Clock::now();
+        const CurvatureField field = estimateCurvature(mesh.positions, mesh.triangles, sets[i].options);
+        const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        double& best = threads == 1 ? one[i] : two[i];
+        best = std::min(best, seconds * 1e6 / double(mesh.positions.size()));
+      }
+    }
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n == 0 ? 0 : (n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]));
+}
+
+// The 1-, 5- and 15-minute load averages (Linux), so the timings can be read against other work.
+std::string loadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "unknown";
+  char text[64] = {};
+  const bool ok = std::fgets(text, sizeof text, f) != nullptr;
+  std::fclose(f);
+  std::string s = ok ? text : "unknown";
+  const size_t third = s.find(' ', s.find(' ', s.find(' ') + 1) + 1);
+  return third == std::string::npos ? s : s.substr(0, third);
 }
 
 std::vector<int> parseSizes(const char* text) {
@@ -197,12 +230,16 @@ int main(int argc, char** argv) {
     }
   }
   const std::vector<Config> sets = configs();
+  std::printf("bench_curvature: %u hardware threads, load average %s at the start\n\n",
+              std::thread::hardware_concurrency(), loadAverage().c_str());
   std::printf("Mean relative error |est - exact| / max(|exact|, 0.1) of H and K\n");
   std::printf("%-10s %-9s %7s", "surface", "layout", "verts");
-  for (const Config& c : sets) std::printf(" | %9s H %9s K", c.name, "");
+  for (const Config& c : sets)
+    if (c.errors) std::printf(" | %9s H %9s K", c.name, "");
   std::printf("\n");
   struct TimingRow {
     std::string label;
+    size_t vertices = 0;
     std::vector<double> one, two;
   };
   std::vector<TimingRow> timings;
@@ -211,33 +248,54 @@ int main(int argc, char** argv) {
       for (int size : sizes) {
         const SurfaceMesh mesh = makeSurfaceMesh(s, layout, size);
         std::printf("%-10s %-9s %7zu", surfaceName(s), layoutName(layout), mesh.positions.size());
-        TimingRow row;
-        row.label = std::string(surfaceName(s)) + " " + layoutName(layout) + " " + std::to_string(mesh.positions.size());
         for (const Config& c : sets) {
+          if (!c.errors) continue;
           const Errors e = errorsOf(mesh, estimateCurvature(mesh.positions, mesh.triangles, c.options));
           std::printf(" | %11.2e %11.2e", e.mean, e.gaussian);
-          if (timing) {
-            // Small meshes repeat more, so every measurement covers at least ~0.1 s.
-            const int k = std::max(repeats, int(200000 / mesh.positions.size()));
-            row.one.push_back(secondsPerMillion(mesh, c.options, 1, k));
-            row.two.push_back(secondsPerMillion(mesh, c.options, 2, k));
-          }
         }
         std::printf("\n");
         std::fflush(stdout);
-        if (timing) timings.push_back(row);
+        if (timing) {
+          TimingRow row;
+          row.label = std::string(surfaceName(s)) + " " + layoutName(layout) + " " + std::to_string(mesh.positions.size());
+          row.vertices = size_t(size);
+          // Small meshes repeat more, so every configuration is timed over at least ~0.2 s.
+          timeConfigs(mesh, sets, std::max(repeats, int(200000 / mesh.positions.size())), row.one, row.two);
+          timings.push_back(row);
+        }
       }
   if (timing) {
-    std::printf("\nSeconds per million vertices, 1 thread / 2 threads (whole estimateCurvature call)\n");
+    const size_t fit2 = 3, oneRing = 0;
+    std::printf("\nSeconds per million vertices, 1 thread / 2 threads: the whole estimateCurvature call with only\n"
+                "that set on (default: discrete + fit2), best of the repeats; fit2/one-ring on 1 thread\n");
     std::printf("%-32s", "mesh");
     for (const Config& c : sets) std::printf(" | %8s 1T    2T", c.name);
-    std::printf(" | fit2/one-ring 1T\n");
+    std::printf(" | fit2/one-ring\n");
     for (const TimingRow& row : timings) {
       std::printf("%-32s", row.label.c_str());
       for (size_t i = 0; i < row.one.size(); ++i) std::printf(" | %8.3f %6.3f", row.one[i], row.two[i]);
-      std::printf(" | %6.2f\n", row.one[3] / row.one[0]);
+      std::printf(" | %6.2f\n", row.one[fit2] / row.one[oneRing]);
+    }
+    std::printf("\nMedian over the 12 meshes of each size\n%-32s", "vertices");
+    for (const Config& c : sets) std::printf(" | %8s 1T    2T", c.name);
+    std::printf(" | fit2/one-ring\n");
+    for (int size : sizes) {
+      std::vector<std::vector<double>> one(sets.size()), two(sets.size());
+      std::vector<double> ratio;
+      for (const TimingRow& row : timings) {
+        if (row.vertices != size_t(size)) continue;
+        for (size_t i = 0; i < sets.size(); ++i) {
+          one[i].push_back(row.one[i]);
+          two[i].push_back(row.two[i]);
+        }
+        ratio.push_back(row.one[fit2] / row.one[oneRing]);
+      }
+      std::printf("~%-31d", size);
+      for (size_t i = 0; i < sets.size(); ++i) std::printf(" | %8.3f %6.3f", median(one[i]), median(two[i]));
+      std::printf(" | %6.2f\n", median(ratio));
     }
   }
   affineReport(16000);
+  std::printf("\nload average %s at the end\n", loadAverage().c_str());
   return 0;
 }

@@ -1,14 +1,16 @@
 // Principal curvatures from a least-squares height function over each vertex's neighbourhood.
 //
 // In a frame whose third axis is the vertex normal, the neighbours' offsets (u, v, h) are fitted by
-// h = a u² + b uv + c v² + d u + e v  (+ p u³ + q u²v + r uv² + s v³ where there are enough points),
-// interpolating the vertex itself; the normal is then re-estimated from the fit's gradient and
-// the fit repeated once. Curvatures come from the fitted graph's first and second fundamental
-// forms at the vertex, so a tilted frame (d, e ≠ 0) is accounted for rather than ignored.
-// The cubic terms are what keep the estimate converging on irregular meshes: without them the
-// neighbourhood's asymmetry aliases the surface's third-order terms into the second-order ones,
-// an O(h) error that does not fall with resolution (Goldfeather & Interrante 2004, "A novel
-// cubic-order algorithm for approximating principal direction vectors", make the same point).
+// h = a u² + b uv + c v² + d u + e v  (+ p u³ + q u²v + r uv² + s v³ where there are 12 or more
+// neighbours), interpolating the vertex itself; where the fitted normal is tilted by more than
+// about 6° from the frame's, the frame is rebuilt on it and the fit repeated once. Curvatures come
+// from the fitted graph's first and second fundamental forms at the vertex, so a tilted frame
+// (d, e ≠ 0) is accounted for rather than ignored.
+// The cubic terms are what keep the estimate converging fast on irregular meshes: without them
+// the neighbourhood's asymmetry aliases the surface's third-order terms into the second-order
+// ones, an O(h) error, against O(h²) with them (Cazals & Pouget 2005, "Estimating differential
+// quantities using polynomial fitting of osculating jets": a degree-n fit has k-th derivatives
+// to O(h^(n−k+1))). One-ring estimators such as the cotangent Laplacian do not converge at all there.
 #include "curvature_internal.h"
 
 #include <tbb/blocked_range.h>

@@ -160,20 +160,22 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
     throw InputError({}, "curvature: triangle index list of " + std::to_string(triangles.size()) +
                              " entries is not a whole number of triangles");
   const size_t vertexCount = positions.size(), triangleCount = triangles.size() / 3;
-  for (size_t i = 0; i < triangles.size(); ++i)
-    if (triangles[i] >= vertexCount)
-      throw InputError({"", 0, 0, "triangle " + std::to_string(i / 3)},
-                       "curvature: vertex index " + std::to_string(triangles[i]) + " is out of range (" +
-                           std::to_string(vertexCount) + " vertices)");
   CurvatureMesh mesh;
   mesh.vertexCount = vertexCount;
   mesh.triangleCount = triangleCount;
   mesh.points = positions.data();
   mesh.triangles = triangles.data();
 
-  // Corners by vertex (counting sort, so each vertex's corners stay in triangle order).
+  // Corners by vertex (counting sort, so each vertex's corners stay in triangle order); the
+  // counting pass checks the indices.
   mesh.cornerStart.assign(vertexCount + 1, 0);
-  for (uint32_t v : triangles) ++mesh.cornerStart[v + 1];
+  for (size_t i = 0; i < triangles.size(); ++i) {
+    if (triangles[i] >= vertexCount)
+      throw InputError({"", 0, 0, "triangle " + std::to_string(i / 3)},
+                       "curvature: vertex index " + std::to_string(triangles[i]) + " is out of range (" +
+                           std::to_string(vertexCount) + " vertices)");
+    ++mesh.cornerStart[triangles[i] + 1];
+  }
   for (size_t v = 0; v < vertexCount; ++v) mesh.cornerStart[v + 1] += mesh.cornerStart[v];
   mesh.corners.resize(triangles.size());
   {
