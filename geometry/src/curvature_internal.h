@@ -146,8 +146,8 @@ struct CurvatureMesh {
   uint32_t ringSize(uint32_t v) const { return ringStart[v + 1] - ringStart[v]; }
 };
 
-// Builds the adjacency and geometry, the angle sums and integral absolute mean curvature only
-// with `integrals` (they are zero otherwise); throws InputError for a triangle list that is not a
+// Builds the adjacency and geometry, the angle sums, integral absolute mean curvature and mean
+// curvature normals only with `integrals` (they are empty otherwise); throws InputError for a triangle list that is not a
 // whole number of triangles or that indexes past the positions.
 CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std::vector<uint32_t>& triangles,
                                  bool integrals);

@@ -176,22 +176,27 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
                            std::to_string(vertexCount) + " vertices)");
     ++mesh.cornerStart[triangles[i] + 1];
   }
-  for (size_t v = 0; v < vertexCount; ++v) mesh.cornerStart[v + 1] += mesh.cornerStart[v];
-  mesh.corners.resize(triangles.size());
-  {
-    std::vector<uint32_t> next(mesh.cornerStart.begin(), mesh.cornerStart.end() - 1);
-    for (size_t c = 0; c < triangles.size(); ++c) mesh.corners[next[triangles[c]]++] = uint32_t(c);
+  // cornerStart[v + 1] becomes v's start and, as the fill cursor, ends where v + 1 starts.
+  uint32_t running = 0;
+  for (size_t v = 0; v < vertexCount; ++v) {
+    const uint32_t count = mesh.cornerStart[v + 1];
+    mesh.cornerStart[v + 1] = running;
+    running += count;
   }
+  mesh.corners.resize(triangles.size());
+  for (size_t c = 0; c < triangles.size(); ++c) mesh.corners[mesh.cornerStart[triangles[c] + 1]++] = uint32_t(c);
 
   // Pass 1: ring sizes, boundary, area, normal and (if asked for) angle sum and dihedral sum.
   mesh.ringStart.resize(vertexCount + 1);
   mesh.ringStart[0] = 0;
   mesh.boundary.resize(vertexCount);
   mesh.vertexAreas.resize(vertexCount);
-  mesh.angleSums.resize(vertexCount);
-  mesh.integralAbsMean.resize(vertexCount);
   mesh.vertexNormals.resize(vertexCount);
-  if (integrals) mesh.meanCurvatureNormals.resize(vertexCount);
+  if (integrals) {
+    mesh.angleSums.resize(vertexCount);
+    mesh.integralAbsMean.resize(vertexCount);
+    mesh.meanCurvatureNormals.resize(vertexCount);
+  }
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 1024), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<std::pair<uint32_t, uint32_t>> sides;
     std::vector<Vec3d> faceNormals;
@@ -245,10 +250,12 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
       mesh.ringStart[v + 1] = count;
       mesh.boundary[v] = boundary ? 1 : 0;
       mesh.vertexAreas[v] = area;
-      mesh.angleSums[v] = integrals ? std::atan2(turnIm, turnRe) + 2 * M_PI * turns : 0;
-      mesh.integralAbsMean[v] = absMean;
       mesh.vertexNormals[v] = normalizedOrZero(normal);
-      if (integrals) mesh.meanCurvatureNormals[v] = laplacian;
+      if (integrals) {
+        mesh.angleSums[v] = std::atan2(turnIm, turnRe) + 2 * M_PI * turns;
+        mesh.integralAbsMean[v] = absMean;
+        mesh.meanCurvatureNormals[v] = laplacian;
+      }
     }
   });
   for (size_t v = 0; v < vertexCount; ++v) mesh.ringStart[v + 1] += mesh.ringStart[v];
