@@ -2,8 +2,8 @@
 // Lewiner, "Estimating affine-invariant structures on triangle meshes".
 //
 // The affine co-normal ν = K^(−1/4)·N comes from the principal estimator's Gaussian curvature
-// and unit normal, N oriented to the surface's convex side (ν = −sign(H)·K^(−1/4)·n for the mesh's
-// normal n), so that ξ also points to the convex side: inwards on an ovaloid, whichever way its
+// and unit normal, N pointing into the surface's convex side (ν = −sign(H)·K^(−1/4)·n for the
+// mesh's normal n), so that ξ points there too: inwards on an ovaloid, whichever way its
 // triangles face. The Blaschke normal ξ solves ⟨ν_i, ξ_i⟩ = 1 exactly and ⟨D_j ν_i, ξ_i⟩ = 0 in the
 // least-squares sense over the neighbourhood, D_j ν_i = (ν_j − ν_i)/‖x_j − x_i‖, weighted by the
 // area of the triangles on edge ij (by the neighbour's Voronoi area for second-ring neighbours).

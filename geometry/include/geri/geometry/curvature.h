@@ -63,8 +63,8 @@ struct CurvatureField {
   // affine principal curvatures affineK1 ≥ affineK2 (eigenvalues of the affine shape operator
   // S_a w = −D_w ξ, not symmetric in general; a negative discriminant, which only discretisation
   // noise near umbilics gives, reads as an umbilic). From the co-normal ν = K^(−1/4)·N with K = k1·k2
-  // of the principal estimator and N the unit normal on the surface's convex side, so ξ points to
-  // that side (inwards on a sphere or ellipsoid, whichever way the triangles face): on a sphere of
+  // of the principal estimator and N the unit normal pointing into the surface's convex side, so ξ
+  // points there too (into a sphere or ellipsoid, whichever way the triangles face): on a sphere of
   // radius r about c, ξ = −r^(−3/2)·(x − c), H_a = r^(−3/2), K_a = r^(−3). Undefined (0, and
   // valid = 0) where K ≤ 0, on boundary vertices and where a neighbour lacks ξ.
   std::vector<Vec3f> affineNormal;
