@@ -27,6 +27,7 @@
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 
+#include "huge_page_allocator.h"
 #include "simplify_internal.h"
 
 #include "geri/core/error.h"
@@ -203,11 +204,37 @@ struct HeapEntry {
 };
 static_assert(sizeof(HeapEntry) == 16);
 // Ties in cost go by vertex ids, so the order (and the result) is the same for any thread count.
-inline bool cheaperCandidate(const HeapEntry& x, const HeapEntry& y) {
-  return x.cost < y.cost || (x.cost == y.cost && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+// (Function objects rather than functions, so that the sorts inline the comparison.)
+struct CheaperCandidate {
+  bool operator()(const HeapEntry& x, const HeapEntry& y) const {
+    return x.cost < y.cost || (x.cost == y.cost && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+  }
+};
+// Sorts by cost, stably (ties keep their order, which is the same for any thread count): a
+// least-significant-digit radix sort on the cost's bits, which order like the values since costs
+// are never negative; three passes of 11 bits, far cheaper than comparison sorting millions.
+void sortByCost(detail::LargeVector<HeapEntry>& entries, detail::LargeVector<HeapEntry>& scratch) {
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  scratch.resize(entries.size());
+  auto key = [](const HeapEntry& e) {
+    uint32_t bits;
+    std::memcpy(&bits, &e.cost, 4);
+    return bits;
+  };
+  for (int shift = 0; shift < 32; shift += kBits) {
+    std::vector<size_t> start(kBuckets + 1, 0);
+    for (const HeapEntry& e : entries) ++start[((key(e) >> shift) & (kBuckets - 1)) + 1];
+    if (start[1 + ((key(entries.front()) >> shift) & (kBuckets - 1))] == entries.size()) continue;  // one bucket
+    for (int i = 0; i < kBuckets; ++i) start[i + 1] += start[i];
+    for (const HeapEntry& e : entries) scratch[start[(key(e) >> shift) & (kBuckets - 1)]++] = e;
+    entries.swap(scratch);
+  }
 }
+
 // The heap order of std::push_heap / pop_heap for a min-heap.
-inline bool laterCandidate(const HeapEntry& x, const HeapEntry& y) { return cheaperCandidate(y, x); }
+struct LaterCandidate {
+  bool operator()(const HeapEntry& x, const HeapEntry& y) const { return CheaperCandidate()(y, x); }
+};
 
 // A chosen collapse: `remove` merges into `keep`, which moves to `position`; attributes become
 // (1−t)·attr(remove) + t·attr(keep).
@@ -235,6 +262,13 @@ class Simplifier {
   void reorderForLocality(const Vec3d& lo, const Vec3d& hi);
   size_t edgeFaces(uint32_t a, uint32_t b, uint32_t* out) const;
   bool isFeatureEdge(uint32_t a, uint32_t b) const;
+  static constexpr size_t kMaxSpokes = 128;
+  struct Spoke {
+    uint32_t other, face;
+    bool feature;
+  };
+  // The spokes of x (up to kMaxSpokes: valence ≤ 64), each marked whether its edge is a feature.
+  size_t featureSpokes(uint32_t x, Spoke* spokes) const;
   int countFeatureEdges(uint32_t x) const;
   uint32_t cornerOf(uint32_t face, uint32_t vertex) const {
     const auto& t = tris_[face];
@@ -290,23 +324,24 @@ class Simplifier {
   }
 
   SimplifyOptions options_;
-  std::vector<Vec3d> positions_;
-  std::vector<std::array<uint32_t, 3>> tris_;
+  detail::LargeVector<Vec3d> positions_;
+  detail::LargeVector<std::array<uint32_t, 3>> tris_;
   std::vector<bool> faceRemoved_;
-  std::vector<int32_t> faceMaterials_;
-  std::vector<uint32_t> firstCorner_;  // per vertex: its first corner (3·face + k), or kNone
-  std::vector<uint32_t> nextCorner_;   // per corner: the next corner of the same vertex, or kNone
-  std::vector<uint32_t> valence_;      // per vertex: the number of faces in its list
-  std::vector<Quadric> quadrics_;
-  std::vector<uint32_t> versions_;     // per vertex: bumped when it moves; kNone once removed
-  std::vector<uint8_t> featureCount_;
+  detail::LargeVector<int32_t> faceMaterials_;
+  detail::LargeVector<uint32_t> firstCorner_;  // per vertex: its first corner (3·face + k), or kNone
+  detail::LargeVector<uint32_t> nextCorner_;   // per corner: the next corner of the same vertex, or kNone
+  detail::LargeVector<uint32_t> valence_;      // per vertex: the number of faces in its list
+  detail::LargeVector<Quadric> quadrics_;
+  detail::LargeVector<uint32_t> versions_;     // per vertex: bumped when it moves; kNone once removed
+  detail::LargeVector<uint8_t> featureCount_;
   std::vector<double> curvature_;  // DDEM: cached integral (|κ1|+|κ2|)·area per vertex
-  std::vector<uint32_t> stamp_;
+  detail::LargeVector<uint32_t> stamp_;
   uint32_t stampCounter_ = 0;
-  std::vector<HeapEntry> candidates_;  // this pass's collapses, cheapest first; or the greedy heap
+  detail::LargeVector<HeapEntry> candidates_;  // this pass's collapses, cheapest first; or the greedy heap
   size_t compactAt_ = 0;               // greedy: the heap size that triggers a compaction
   bool greedy_ = false;
-  std::vector<std::vector<HeapEntry>> candidateBlocks_;
+  std::vector<detail::LargeVector<HeapEntry>> candidateBlocks_;
+  detail::LargeVector<HeapEntry> sortScratch_;
   std::vector<FanTriangle> fan_;
   std::vector<uint32_t> ringScratch_;
 
@@ -423,18 +458,36 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
     for (uint32_t v = range.begin(); v < range.end(); ++v) {
       if (!alive(v)) continue;
       Quadric q;
-      for (uint32_t f : facesOf(v)) {
+      auto facePlane = [&](uint32_t f, Vec3d& n) {
         const auto& t = tris_[f];
         const Vec3d p0 = positions_[t[0]], p1 = positions_[t[1]], p2 = positions_[t[2]];
-        Vec3d n = cross(p1 - p0, p2 - p0);
+        n = cross(p1 - p0, p2 - p0);
         const double len = length(n);
-        if (!(len > 0)) continue;
+        if (!(len > 0)) return false;
         n = n * (1.0 / len);
         q += Quadric::plane(n, -dot(n, p0), 0.5 * len * faceWeight_);
-        const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-        const uint32_t next = t[(k + 1) % 3], prev = t[(k + 2) % 3];
-        if (isFeatureEdge(v, next)) q += featurePlane(v, next, n);
-        if (isFeatureEdge(prev, v)) q += featurePlane(prev, v, n);
+        return true;
+      };
+      if (2 * valence_[v] <= kMaxSpokes) {
+        Spoke spokes[kMaxSpokes];
+        const size_t n = featureSpokes(v, spokes);
+        for (size_t i = 0; i < n; i += 2) {  // two spokes per face
+          Vec3d normal;
+          if (!facePlane(spokes[i].face, normal)) continue;
+          for (size_t j = i; j < i + 2; ++j) {
+            if (spokes[j].feature) q += featurePlane(v, spokes[j].other, normal);
+          }
+        }
+      } else {
+        for (uint32_t f : facesOf(v)) {
+          Vec3d normal;
+          if (!facePlane(f, normal)) continue;
+          const auto& t = tris_[f];
+          const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+          const uint32_t next = t[(k + 1) % 3], prev = t[(k + 2) % 3];
+          if (isFeatureEdge(v, next)) q += featurePlane(v, next, normal);
+          if (isFeatureEdge(prev, v)) q += featurePlane(prev, v, normal);
+        }
       }
       quadrics_[v] = q;
       featureCount_[v] = uint8_t(std::min(countFeatureEdges(v), 255));
@@ -471,14 +524,14 @@ void Simplifier::reorderForLocality(const Vec3d& lo, const Vec3d& hi) {
   };
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   const double scale = extent > 0 ? double(0x1fffff) / extent : 0.0;
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(vertexCount);
+  detail::LargeVector<std::pair<uint64_t, uint32_t>> keyed(vertexCount);
   tbb::parallel_for(size_t(0), vertexCount, [&](size_t v) {
     const Vec3d& p = positions_[v];
     const uint64_t x = uint64_t((p.x - lo.x) * scale), y = uint64_t((p.y - lo.y) * scale), z = uint64_t((p.z - lo.z) * scale);
     keyed[v] = {spread(x) | spread(y) << 1 | spread(z) << 2, uint32_t(v)};
   });
   tbb::parallel_sort(keyed.begin(), keyed.end());
-  std::vector<uint32_t> newIndex(vertexCount);
+  detail::LargeVector<uint32_t> newIndex(vertexCount);
   for (uint32_t i = 0; i < vertexCount; ++i) newIndex[keyed[i].second] = i;
   auto permute = [&](auto& values) {
     if (values.empty()) return;
@@ -491,14 +544,14 @@ void Simplifier::reorderForLocality(const Vec3d& lo, const Vec3d& hi) {
   permute(vertexUvs_);
   for (auto& t : tris_) t = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
 
-  std::vector<std::pair<uint32_t, uint32_t>> faceKey(tris_.size());
+  detail::LargeVector<std::pair<uint32_t, uint32_t>> faceKey(tris_.size());
   for (uint32_t f = 0; f < tris_.size(); ++f) faceKey[f] = {std::min({tris_[f][0], tris_[f][1], tris_[f][2]}), f};
   tbb::parallel_sort(faceKey.begin(), faceKey.end());
-  std::vector<std::array<uint32_t, 3>> sortedTris(tris_.size());
+  detail::LargeVector<std::array<uint32_t, 3>> sortedTris(tris_.size());
   for (size_t i = 0; i < faceKey.size(); ++i) sortedTris[i] = tris_[faceKey[i].second];
   tris_.swap(sortedTris);
   if (!faceMaterials_.empty()) {
-    std::vector<int32_t> sorted(faceMaterials_.size());
+    detail::LargeVector<int32_t> sorted(faceMaterials_.size());
     for (size_t i = 0; i < faceKey.size(); ++i) sorted[i] = faceMaterials_[faceKey[i].second];
     faceMaterials_.swap(sorted);
   }
@@ -537,39 +590,47 @@ bool Simplifier::isFeatureEdge(uint32_t a, uint32_t b) const {
   return false;
 }
 
-int Simplifier::countFeatureEdges(uint32_t x) const {
-  // Spokes (neighbour, face); an edge is a feature unless its neighbour appears in exactly two
-  // faces that agree on material and UVs.
-  uint32_t other[128], face[128];
-  const size_t faces = valence_[x];
-  if (2 * faces > 128) return 3;  // a hub this large stays put
+size_t Simplifier::featureSpokes(uint32_t x, Spoke* spokes) const {
+  // Spokes (neighbour, face), two per face; an edge is a feature unless its neighbour appears in
+  // exactly two faces that agree on material and UVs.
   size_t n = 0;
   for (uint32_t f : facesOf(x)) {
     const auto& t = tris_[f];
     const int k = t[0] == x ? 0 : (t[1] == x ? 1 : 2);
-    other[n] = t[(k + 1) % 3], face[n++] = f;
-    other[n] = t[(k + 2) % 3], face[n++] = f;
+    spokes[n++] = {t[(k + 1) % 3], f, false};
+    spokes[n++] = {t[(k + 2) % 3], f, false};
   }
-  int count = 0;
   for (size_t i = 0; i < n; ++i) {
     size_t seen = 0, match = 0;
     for (size_t j = 0; j < n; ++j) {
-      if (j != i && other[j] == other[i]) ++seen, match = j;
+      if (j != i && spokes[j].other == spokes[i].other) ++seen, match = j;
     }
     if (seen != 1) {
-      bool first = true;  // count each neighbour once
-      for (size_t j = 0; j < i; ++j) first &= other[j] != other[i];
-      count += first;
+      spokes[i].feature = true;
       continue;
     }
     if (match < i) continue;
-    const uint32_t f = face[i], g = face[match], y = other[i];
+    const uint32_t f = spokes[i].face, g = spokes[match].face, y = spokes[i].other;
     bool feature = !faceMaterials_.empty() && faceMaterials_[f] != faceMaterials_[g];
     if (!cornerUvs_.empty()) {
       feature |= cornerUvs_[cornerOf(f, x)] != cornerUvs_[cornerOf(g, x)];
       feature |= cornerUvs_[cornerOf(f, y)] != cornerUvs_[cornerOf(g, y)];
     }
-    count += feature;
+    spokes[i].feature = spokes[match].feature = feature;
+  }
+  return n;
+}
+
+int Simplifier::countFeatureEdges(uint32_t x) const {
+  if (2 * valence_[x] > kMaxSpokes) return 3;  // a hub this large stays put
+  Spoke spokes[kMaxSpokes];
+  const size_t n = featureSpokes(x, spokes);
+  int count = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!spokes[i].feature) continue;
+    bool first = true;  // each neighbour once
+    for (size_t j = 0; j < i; ++j) first &= spokes[j].other != spokes[i].other;
+    count += first;
   }
   return count;
 }
@@ -724,17 +785,35 @@ bool Simplifier::legal(const Collapse& c, SimplifyStats& stats, size_t* removedF
     }
   }
   if (sharedCount == 2 && opposite[0] == opposite[1]) return ++stats.refusedTopology, false;
-  const uint32_t s1 = ++stampCounter_;
-  for (uint32_t f : facesOf(r)) {
-    for (uint32_t w : tris_[f]) stamp_[w] = s1;
-  }
-  const uint32_t s2 = ++stampCounter_;
   size_t common = 0;
-  for (uint32_t f : facesOf(k)) {
-    for (uint32_t w : tris_[f]) {
-      if (w == r || w == k || stamp_[w] != s1) continue;
-      stamp_[w] = s2;
-      ++common;
+  if (valence_[r] <= 32 && valence_[k] <= 32) {
+    // Small fans (nearly all): compare the neighbour lists directly, touching no other memory.
+    uint32_t ringR[64], commons[64];
+    size_t nR = 0, nCommon = 0;
+    for (uint32_t f : facesOf(r)) {
+      for (uint32_t w : tris_[f]) {
+        if (w != r && w != k) ringR[nR++] = w;
+      }
+    }
+    for (uint32_t f : facesOf(k)) {
+      for (uint32_t w : tris_[f]) {
+        if (w == r || w == k || std::find(ringR, ringR + nR, w) == ringR + nR) continue;
+        if (std::find(commons, commons + nCommon, w) == commons + nCommon) commons[nCommon++] = w;
+      }
+    }
+    common = nCommon;
+  } else {
+    const uint32_t s1 = ++stampCounter_;
+    for (uint32_t f : facesOf(r)) {
+      for (uint32_t w : tris_[f]) stamp_[w] = s1;
+    }
+    const uint32_t s2 = ++stampCounter_;
+    for (uint32_t f : facesOf(k)) {
+      for (uint32_t w : tris_[f]) {
+        if (w == r || w == k || stamp_[w] != s1) continue;
+        stamp_[w] = s2;
+        ++common;
+      }
     }
   }
   if (common != sharedCount) return ++stats.refusedTopology, false;
@@ -891,12 +970,14 @@ void Simplifier::collectCandidates(bool sorted) {
   // Every edge once: from the face where it runs a → b with a < b, or from its only face. QEM
   // costs depend on nothing a collapse writes, so they are evaluated in parallel, in fixed face
   // blocks concatenated in order (the heap, and so the result, is the same for any thread count).
-  auto collect = [&](uint32_t begin, uint32_t end, std::vector<HeapEntry>& out) {
+  auto collect = [&](uint32_t begin, uint32_t end, detail::LargeVector<HeapEntry>& out) {
     for (uint32_t f = begin; f < end; ++f) {
       if (faceRemoved_[f]) continue;
       for (int j = 0; j < 3; ++j) {
         const uint32_t a = tris_[f][j], b = tris_[f][(j + 1) % 3];
         if (a > b) {
+          // Away from boundaries every edge has its twin b → a, which emits it.
+          if (featureCount_[a] == 0 || featureCount_[b] == 0) continue;
           bool twin = false;
           for (uint32_t g : facesOf(a)) {
             const auto& t = tris_[g];
@@ -914,7 +995,7 @@ void Simplifier::collectCandidates(bool sorted) {
     collect(0, faces, candidates_);
   } else {
     constexpr uint32_t kBlocks = 64;
-    std::vector<std::vector<HeapEntry>>& blocks = candidateBlocks_;  // kept: their pages stay mapped
+    std::vector<detail::LargeVector<HeapEntry>>& blocks = candidateBlocks_;  // kept: their pages stay mapped
     blocks.resize(kBlocks);
     for (auto& b : blocks) b.clear();
     tbb::parallel_for(uint32_t(0), kBlocks, [&](uint32_t i) {
@@ -926,7 +1007,7 @@ void Simplifier::collectCandidates(bool sorted) {
     for (const auto& b : blocks) candidates_.insert(candidates_.end(), b.begin(), b.end());
   }
   // Ties in cost go by vertex ids, so the order (and the result) is the same for any thread count.
-  if (sorted) tbb::parallel_sort(candidates_.begin(), candidates_.end(), cheaperCandidate);
+  if (sorted) sortByCost(candidates_, sortScratch_);
 }
 
 // Takes collapse c if it is legal and does not overshoot the target; false otherwise.
@@ -950,7 +1031,31 @@ void Simplifier::runPasses(size_t target, double maxError, SimplifyStats& stats)
     const size_t goal = std::min(candidates_.size() - 1, (faceCount_ - target) / 2);
     const float bound = 1.5f * candidates_[goal].cost;
     const size_t before = collapses_;
-    for (const HeapEntry& entry : candidates_) {
+    const size_t count = candidates_.size();
+    for (size_t i = 0; i < count; ++i) {
+      // Candidates come in cost order, scattered over the mesh: nearly every first touch of an
+      // edge's vertices and faces is a cache miss, so they are fetched ahead, in two steps (the
+      // vertex records, then the faces their corner lists start at).
+      if (i + 16 < count) {
+        const HeapEntry& ahead = candidates_[i + 16];
+        __builtin_prefetch(&versions_[ahead.a]);
+        __builtin_prefetch(&versions_[ahead.b]);
+        __builtin_prefetch(&firstCorner_[ahead.a]);
+        __builtin_prefetch(&firstCorner_[ahead.b]);
+        __builtin_prefetch(&quadrics_[ahead.a]);
+        __builtin_prefetch(&quadrics_[ahead.b]);
+        __builtin_prefetch(&positions_[ahead.a]);
+        __builtin_prefetch(&positions_[ahead.b]);
+      }
+      if (i + 8 < count) {
+        const HeapEntry& ahead = candidates_[i + 8];
+        const uint32_t corner = firstCorner_[ahead.a];
+        if (corner != kNone) {
+          __builtin_prefetch(&tris_[corner / 3]);
+          __builtin_prefetch(&nextCorner_[corner]);
+        }
+      }
+      const HeapEntry& entry = candidates_[i];
       if (faceCount_ <= target) break;
       if (entry.cost > bound && collapses_ > before) break;
       if (!current(entry)) continue;  // an endpoint went or moved in this pass
@@ -979,7 +1084,7 @@ void Simplifier::runGreedy(size_t target, double maxError, SimplifyStats& stats)
       first = false;
       collapsesAtFill = collapses_;
       collectCandidates(false);
-      std::make_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+      std::make_heap(candidates_.begin(), candidates_.end(), LaterCandidate());
       compactAt_ = candidates_.size() + candidates_.size() / 16 + 1024;
       if (candidates_.empty()) return;
     }
@@ -990,10 +1095,10 @@ void Simplifier::runGreedy(size_t target, double maxError, SimplifyStats& stats)
     if (candidates_.size() > std::max(2 * faceCount_, compactAt_)) {
       candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(), [&](const HeapEntry& e) { return !current(e); }),
                         candidates_.end());
-      std::make_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+      std::make_heap(candidates_.begin(), candidates_.end(), LaterCandidate());
       compactAt_ = candidates_.size() + candidates_.size() / 16 + 1024;
     }
-    std::pop_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+    std::pop_heap(candidates_.begin(), candidates_.end(), LaterCandidate());
     const HeapEntry entry = candidates_.back();
     candidates_.pop_back();
     if (!current(entry)) continue;
@@ -1010,7 +1115,7 @@ void Simplifier::runGreedy(size_t target, double maxError, SimplifyStats& stats)
 
 void Simplifier::pushCandidate(const Collapse& c, uint32_t a, uint32_t b) {
   candidates_.push_back(entryFor(c, a, b));
-  std::push_heap(candidates_.begin(), candidates_.end(), laterCandidate);
+  std::push_heap(candidates_.begin(), candidates_.end(), LaterCandidate());
 }
 
 PolygonMesh Simplifier::run(SimplifyStats& stats) {

@@ -343,7 +343,7 @@ TEST_SUITE("simplify") {
 
   // Known failure, reported but not counted: since QEM moved to sorted passes and DDEM kept the
   // strict greedy heap, the two differ in schedule as well as in metric, and on this box (where
-  // most collapses tie at cost 0) DDEM ends at 0.0040 against QEM's 0.0023. Greedy QEM (DDEM
+  // most collapses tie at cost 0) DDEM ends at 0.0040 against QEM's 0.0027. Greedy QEM (DDEM
   // with tangent_weight 0) ends at 0.0050, so the DDEM terms do help; the schedule is what loses.
   TEST_CASE("DDEM keeps the sharp features of a chamfered box at least as well as QEM" * doctest::may_fail()) {
     const float chamfer = 0.4f;
