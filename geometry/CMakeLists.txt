@@ -16,6 +16,7 @@ add_library(geri_geometry STATIC
   src/surface_compare.cpp
   src/curvature.cpp
   src/curvature_attributes.cpp
+  src/curvature_fan.cpp
   src/curvature_mesh.cpp
   src/curvature_tensor.cpp
   src/curvature_fit.cpp

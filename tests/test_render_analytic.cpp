@@ -253,7 +253,7 @@ TEST_SUITE("render_analytic") {
     scene.camera.fovY = 20;
     scene.ambient = Vec3f(1.0f);  // no lights: each pixel is ka = kd, the map's colour
     Material shown;
-    shown.visualize = {"k1", Colormap::Sequential, 0.0f, 2.0f};
+    shown.visualize = {"k1", Colormap::Sequential, 0.0f, 2.0f, ""};
     scene.materials = {shown};
     Object object;
     object.name = "sphere";

@@ -134,62 +134,14 @@ inline double angleBetween(const Vec3d& a, const Vec3d& b) {
   return std::atan2(length(cross(a, b)), dot(a, b));
 }
 
-// A triangle of a vertex's fan: ids (after any virtual collapse) and positions.
-struct FanTriangle {
-  uint32_t id[3];
-  Vec3d p[3];
-};
-
-// |κ1| + |κ2| at `center` from its fan (see simplify_internal.h); *vertexAreaOut, if given,
-// receives the third of the fan's area the curvature is averaged over.
-double fanCurvature(uint32_t center, const FanTriangle* fan, size_t count, double* vertexAreaOut = nullptr) {
-  double angleSum = 0, area = 0;
-  struct Spoke {
-    uint32_t other;
-    Vec3d normal;
-    double length;
-  };
-  Spoke spokes[64];
-  size_t spokeCount = 0;
-  std::vector<Spoke> spokesHeap;
-  const bool small = 2 * count <= 64;
-  if (!small) spokesHeap.resize(2 * count);
-  Spoke* sp = small ? spokes : spokesHeap.data();
-  for (size_t i = 0; i < count; ++i) {
-    const FanTriangle& t = fan[i];
-    int k = t.id[0] == center ? 0 : (t.id[1] == center ? 1 : 2);
-    const Vec3d& x = t.p[k];
-    const Vec3d& y1 = t.p[(k + 1) % 3];
-    const Vec3d& y2 = t.p[(k + 2) % 3];
-    const Vec3d n = cross(y1 - x, y2 - x);
-    area += 0.5 * length(n);
-    angleSum += angleBetween(y1 - x, y2 - x);
-    sp[spokeCount++] = {t.id[(k + 1) % 3], n, length(y1 - x)};
-    sp[spokeCount++] = {t.id[(k + 2) % 3], n, length(y2 - x)};
-  }
-  double meanIntegral = 0;  // ∫|H| = ¼ Σ ‖e‖·|β|
-  bool boundary = false;
-  for (size_t i = 0; i < spokeCount; ++i) {
-    size_t match = kNone, seen = 0;
-    for (size_t j = 0; j < spokeCount; ++j) {
-      if (j != i && sp[j].other == sp[i].other) match = j, ++seen;
-    }
-    if (seen != 1) {
-      boundary = true;
-      continue;
-    }
-    if (match < i) continue;  // each interior spoke once
-    meanIntegral += 0.25 * sp[i].length * angleBetween(sp[i].normal, sp[match].normal);
-  }
-  const double vertexArea = area / 3.0;
-  if (vertexAreaOut) *vertexAreaOut = vertexArea;
-  return absolutePrincipalCurvatureSum(angleSum, boundary, meanIntegral, vertexArea);
-}
+// A triangle of a vertex's fan (ids after any virtual collapse, and positions), as the
+// curvature module takes it.
+using FanTriangle = CurvatureFanTriangle;
 
 // (|κ1| + |κ2|) · vertex area: the curvature integrated over the vertex's share of its fan.
 double fanIntegralCurvature(uint32_t center, const FanTriangle* fan, size_t count) {
   double area = 0;
-  const double curvature = fanCurvature(center, fan, count, &area);
+  const double curvature = fanAbsolutePrincipalCurvatureSum(center, fan, count, &area);
   return curvature * area;
 }
 
@@ -651,8 +603,9 @@ size_t Simplifier::gatherFan(uint32_t x, const Collapse* virt, const uint32_t* r
       for (int k = 0; k < 3; ++k) {
         uint32_t id = tris_[f][k];
         if (virt && id == virt->remove) id = virt->keep;
-        t.id[k] = id;
-        t.p[k] = (virt && id == virt->keep) ? virt->position : positions_[id];
+        t.vertex[k] = id;
+        const Vec3d& p = (virt && id == virt->keep) ? virt->position : positions_[id];
+        t.position[k][0] = p.x, t.position[k][1] = p.y, t.position[k][2] = p.z;
       }
     }
   };
@@ -1177,10 +1130,14 @@ double discreteCurvature(const PolygonMesh& triangles, uint32_t vertex) {
     const uint32_t* idx = &triangles.faceIndices[3 * f];
     if (idx[0] != vertex && idx[1] != vertex && idx[2] != vertex) continue;
     FanTriangle t;
-    for (int k = 0; k < 3; ++k) t.id[k] = idx[k], t.p[k] = toDouble(triangles.positions[idx[k]]);
+    for (int k = 0; k < 3; ++k) {
+      t.vertex[k] = idx[k];
+      const Vec3f& p = triangles.positions[idx[k]];
+      t.position[k][0] = p.x, t.position[k][1] = p.y, t.position[k][2] = p.z;
+    }
     fan.push_back(t);
   }
-  return fanCurvature(vertex, fan.data(), fan.size());
+  return fanAbsolutePrincipalCurvatureSum(vertex, fan.data(), fan.size());
 }
 
 PolygonMesh simplify(const PolygonMesh& mesh, const SimplifyOptions& options, const std::string& source,

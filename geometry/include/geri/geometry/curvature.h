@@ -108,6 +108,19 @@ inline constexpr const char* kValid = "curvature_valid";
 // name. Throws InputError naming `source` for a mesh without faces.
 void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source);
 
+// One triangle of a vertex's fan: its vertex ids and their positions.
+struct CurvatureFanTriangle {
+  uint32_t vertex[3];
+  double position[3][3];
+};
+
+// |κ1| + |κ2| at `center` from the triangles around it alone (any order), by the same discrete
+// integrals and mixed Voronoi area as estimateCurvature()'s absPrincipalSum: for callers that
+// evaluate neighbourhoods that do not exist yet (simplification's candidate collapses). *area,
+// if given, receives the vertex's mixed Voronoi area.
+double fanAbsolutePrincipalCurvatureSum(uint32_t center, const CurvatureFanTriangle* fan, size_t count,
+                                        double* area = nullptr);
+
 // |κ1| + |κ2| at a vertex from its discrete integrals: the angle sum Σα of its corners (the
 // integral Gaussian curvature is 2π − Σα inside, π − Σα on a boundary), the integral absolute
 // mean curvature ¼ Σ ‖e‖·|β| over its edges and its area: 2|H| where K ≥ 0, else 2√(H² − K)
