@@ -5,6 +5,8 @@
 
 #include "geri/geometry/curvature.h"
 
+#include "huge_page_allocator.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -123,17 +125,17 @@ struct CurvatureMesh {
   size_t vertexCount = 0, triangleCount = 0;
   const Vec3f* points = nullptr;
   const uint32_t* triangles = nullptr;
-  std::vector<uint32_t> cornerStart, corners;
-  std::vector<uint32_t> ringStart, ring;
-  std::vector<uint8_t> boundary;  // on an edge with only one triangle
+  detail::LargeVector<uint32_t> cornerStart, corners;
+  detail::LargeVector<uint32_t> ringStart, ring;
+  detail::LargeVector<uint8_t> boundary;  // on an edge with only one triangle
   // Per vertex: mixed Voronoi area S, unit normal from the face normals with Max's weights
   // (Max 1999, "Weights for computing vertex normals from facet normals"), angle sum Σα and
   // the integral absolute mean curvature ¼ Σ ‖e‖·|β| over the vertex's manifold edges.
-  std::vector<double> vertexAreas, angleSums, integralAbsMean;
-  std::vector<Vec3d> vertexNormals;
+  detail::LargeVector<double> vertexAreas, angleSums, integralAbsMean;
+  detail::LargeVector<Vec3d> vertexNormals;
   // Σ ½(cot α_ij + cot β_ij)(x_j − x_i), S times the cotangent Laplacian of the position (Meyer
   // et al. 2003, Eq. 8); only with the angle sums.
-  std::vector<Vec3d> meanCurvatureNormals;
+  detail::LargeVector<Vec3d> meanCurvatureNormals;
 
   Vec3d position(uint32_t v) const { return Vec3d(points[v]); }
   TriangleGeometry triangle(size_t t) const {

@@ -61,7 +61,7 @@ PrincipalField principalByTensor(const CurvatureMesh& mesh, bool withNormals) {
   field.dir1.resize(vertexCount);
   field.dir2.resize(vertexCount);
   field.valid.resize(vertexCount);
-  if (withNormals) field.normal = mesh.vertexNormals;
+  if (withNormals) field.normal.assign(mesh.vertexNormals.begin(), mesh.vertexNormals.end());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 1024), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t v = r.begin(); v < r.end(); ++v) {
       field.k1[v] = field.k2[v] = 0;
