@@ -8,7 +8,7 @@
 
 namespace geri {
 
-void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source) {
+CurvatureSummary annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source) {
   // Polygons are fanned for the estimate; the vertices (and so the attributes) are the mesh's own.
   std::vector<uint32_t> triangles;
   triangles.reserve(mesh.faceIndices.size());
@@ -74,6 +74,11 @@ void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const
   setScalar(curvature_names::kAffineK1, field.affineK1);
   setScalar(curvature_names::kAffineK2, field.affineK2);
   setScalar(curvature_names::kValid, std::vector<double>(field.valid.begin(), field.valid.end()));
+  CurvatureSummary summary;
+  summary.principalL1 = field.principalL1;
+  summary.principalL2 = field.principalL2;
+  for (uint8_t v : field.valid) summary.invalidVertices += v == 0;
+  return summary;
 }
 
 }  // namespace geri

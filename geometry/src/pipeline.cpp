@@ -47,6 +47,7 @@ struct Describe {
 
 struct Run {
   const std::string& source;
+  std::string& details;
   PolygonMesh operator()(const SubdivideOp& op, const PolygonMesh& mesh) const {
     return subdivide(mesh, op.options, source);
   }
@@ -55,7 +56,11 @@ struct Run {
   }
   PolygonMesh operator()(const CurvatureOp& op, const PolygonMesh& mesh) const {
     PolygonMesh annotated = mesh;
-    annotateCurvature(annotated, op.options, source);
+    const CurvatureSummary s = annotateCurvature(annotated, op.options, source);
+    char text[200];
+    std::snprintf(text, sizeof text, "integral of |k1|+|k2| %.6g, (integral of k1^2+k2^2)^1/2 %.6g; %zu of %zu vertices undefined",
+                  s.principalL1, s.principalL2, s.invalidVertices, annotated.positions.size());
+    details = text;
     return annotated;
   }
 };
@@ -83,7 +88,7 @@ PolygonMesh runGeometryPipeline(PolygonMesh mesh, const std::vector<GeometryOp>&
     StageReport report;
     report.op = std::visit(Describe{}, op);
     report.facesIn = mesh.faceCount();
-    mesh = std::visit([&](const auto& o) { return Run{source}(o, mesh); }, op);
+    mesh = std::visit([&](const auto& o) { return Run{source, report.details}(o, mesh); }, op);
     report.facesOut = mesh.faceCount();
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (reports) reports->push_back(report);

@@ -149,6 +149,14 @@ TEST_SUITE("pipeline") {
       CHECK(length(d) == doctest::Approx(1.0f).epsilon(1e-4));
       CHECK(std::abs(dot(d, p)) < 1e-3f * r);  // tangent
     }
+    // The norms of principal curvature over a sphere: ∫|k1|+|k2| dA = (2/r)·4πr² = 8πr and
+    // (∫k1² + k2² dA)^½ = (2/r² · 4πr²)^½ = √(8π).
+    PolygonMesh again = sphere;
+    const CurvatureSummary summary = annotateCurvature(again, CurvatureOptions{}, "sphere");
+    CHECK(summary.principalL1 == doctest::Approx(8 * M_PI * r).epsilon(0.01));
+    CHECK(summary.principalL2 == doctest::Approx(std::sqrt(8 * M_PI)).epsilon(0.01));
+    CHECK(summary.invalidVertices == 0);
+    CHECK(reports[0].details.find("0 of " + std::to_string(sphere.positions.size()) + " vertices undefined") != std::string::npos);
     // Subdivision moves vertices: the fields no longer describe them and are dropped.
     SubdivideOp loop;
     loop.options.scheme = SubdivisionScheme::Loop;

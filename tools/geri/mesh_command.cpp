@@ -135,9 +135,11 @@ int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
   writeOptions.binary = !args.ascii;
   writeMesh(mesh, args.output, writeOptions);
   if (!args.quiet)
-    for (const StageReport& r : reports)
+    for (const StageReport& r : reports) {
       std::fprintf(stderr, "geri: %s: %zu -> %zu faces in %.3f s; wrote %s\n", r.op.c_str(), r.facesIn, r.facesOut,
                    r.seconds, args.output.c_str());
+      if (!r.details.empty()) std::fprintf(stderr, "geri: %s: %s\n", r.op.c_str(), r.details.c_str());
+    }
   return 0;
 }
 

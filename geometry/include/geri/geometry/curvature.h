@@ -103,10 +103,17 @@ inline constexpr const char* kAffineK2 = "affine_k2";
 inline constexpr const char* kValid = "curvature_valid";
 }  // namespace curvature_names
 
+// What annotateCurvature() found, for its report: the L1 and L2 norms of principal curvature
+// over the mesh and how many vertices have a field undefined (curvature_valid 0).
+struct CurvatureSummary {
+  double principalL1 = 0, principalL2 = 0;
+  size_t invalidVertices = 0;
+};
+
 // Estimates curvature on `mesh` (polygons are fanned into triangles for it) and stores every
 // computed field as a vertex attribute under the names above, replacing attributes of the same
 // name. Throws InputError naming `source` for a mesh without faces.
-void annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source);
+CurvatureSummary annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& options, const std::string& source);
 
 // One triangle of a vertex's fan: its vertex ids and their positions.
 struct CurvatureFanTriangle {

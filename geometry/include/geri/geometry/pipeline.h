@@ -39,6 +39,7 @@ struct StageReport {
   std::string op;  // e.g. "subdivide (loop, 2 levels)"
   size_t facesIn = 0, facesOut = 0;
   double seconds = 0;
+  std::string details;  // what else the stage found, e.g. curvature norms; may be empty
 };
 
 // What every mesh passes before the pipeline: validation with the safe repairs
