@@ -28,6 +28,7 @@
 #include "geri/geometry/mesh_ops.h"
 
 #include "huge_page_allocator.h"
+#include "vec3d.h"
 #include "simplify_internal.h"
 
 #include "geri/core/error.h"
@@ -66,18 +67,7 @@ constexpr double kTangentScale = 2.0;
 constexpr double kCurvatureScale = 1.0;
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-};
-inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
-inline Vec3d lerp(const Vec3d& a, const Vec3d& b, double t) { return a * (1.0 - t) + b * t; }
+using detail::Vec3d;
 inline Vec3d toDouble(const Vec3f& v) { return {v.x, v.y, v.z}; }
 
 // Symmetric 4x4 quadric: cost(v) = vᵀAv + 2bᵀv + c.

@@ -4,27 +4,18 @@
 
 #include "geri/core/vec.h"
 
+#include "vec3d.h"
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace geri::surface_compare_detail {
 
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-  Vec3d() = default;
-  Vec3d(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
-  explicit Vec3d(const Vec3f& v) : x(v.x), y(v.y), z(v.z) {}
-};
-inline Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-inline Vec3d operator*(double s, const Vec3d& a) { return {a.x * s, a.y * s, a.z * s}; }
-inline double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+using detail::Vec3d;  // vec3d.h, with its functions below
+using detail::cross;
+using detail::dot;
+using detail::length;
 
 // Which feature of the triangle the closest point lies on (Ericson's Voronoi regions).
 enum class TriangleRegion { VertexA, VertexB, VertexC, EdgeAB, EdgeBC, EdgeCA, Face };
