@@ -129,38 +129,6 @@ std::vector<int> parseSizes(const char* text) {
   return sizes;
 }
 
-// A rotation from a random unit quaternion.
-void randomRotation(Random& random, double m[9]) {
-  double q[4], n = 0;
-  for (double& c : q) {
-    c = 2 * random.uniform() - 1;
-    n += c * c;
-  }
-  n = std::sqrt(n);
-  const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
-  std::copy(r, r + 9, m);
-}
-
-// Symmetric A = Q·diag(σ, 1, 1/σ)·Qᵀ: det A = 1, spectral radius σ.
-void equiAffine(Random& random, double sigma, double a[9]) {
-  double q[9];
-  randomRotation(random, q);
-  const double d[3] = {sigma, 1, 1 / sigma};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      a[3 * i + j] = 0;
-      for (int k = 0; k < 3; ++k) a[3 * i + j] += q[3 * i + k] * d[k] * q[3 * j + k];
-    }
-}
-
-Vec3d apply(const double a[9], const Vec3d& p) {
-  return {a[0] * p.x + a[1] * p.y + a[2] * p.z, a[3] * p.x + a[4] * p.y + a[5] * p.z,
-          a[6] * p.x + a[7] * p.y + a[8] * p.z};
-}
-
 void affineReport(int vertices) {
   CurvatureOptions options;
   options.affine = true;

@@ -22,9 +22,7 @@ CurvatureSummary annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& op
   if (triangles.empty()) throw InputError({source, 0, 0, ""}, "curvature needs a mesh with at least one face");
   const CurvatureField field = estimateCurvature(mesh.positions, triangles, options);
 
-  auto setScalar = [&](const char* name, const std::vector<double>& values) {
-    if (values.empty()) return;
-    VertexAttribute a{name, 1, std::vector<float>(values.begin(), values.end())};
+  auto store = [&](VertexAttribute a) {  // replacing an attribute of the same name
     for (VertexAttribute& existing : mesh.vertexAttributes) {
       if (existing.name == a.name) {
         existing = std::move(a);
@@ -33,18 +31,15 @@ CurvatureSummary annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& op
     }
     mesh.vertexAttributes.push_back(std::move(a));
   };
+  auto setScalar = [&](const char* name, const std::vector<double>& values) {
+    if (!values.empty()) store({name, 1, std::vector<float>(values.begin(), values.end())});
+  };
   auto setVector = [&](const char* name, const std::vector<Vec3f>& values) {
     if (values.empty()) return;
     VertexAttribute a{name, 3, {}};
     a.values.reserve(3 * values.size());
     for (const Vec3f& v : values) a.values.insert(a.values.end(), {v.x, v.y, v.z});
-    for (VertexAttribute& existing : mesh.vertexAttributes) {
-      if (existing.name == a.name) {
-        existing = std::move(a);
-        return;
-      }
-    }
-    mesh.vertexAttributes.push_back(std::move(a));
+    store(std::move(a));
   };
   // mean_curvature and gaussian_curvature come from the principal curvatures where those were
   // estimated (the fit converges on irregular meshes, the one-ring formulas do not); the

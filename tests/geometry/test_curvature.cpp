@@ -111,32 +111,6 @@ void checkFalls(const char* what, const double (&errors)[3], double factor, doub
   }
 }
 
-Vec3d apply(const double a[9], const Vec3d& p) {
-  return {a[0] * p.x + a[1] * p.y + a[2] * p.z, a[3] * p.x + a[4] * p.y + a[5] * p.z,
-          a[6] * p.x + a[7] * p.y + a[8] * p.z};
-}
-
-// A = R·diag(σ, 1, 1/σ)·Rᵀ with R a rotation from a random unit quaternion: det A = 1 and
-// spectral radius σ.
-void equiAffine(Random& random, double sigma, double a[9]) {
-  double q[4], n = 0;
-  for (double& c : q) {
-    c = 2 * random.uniform() - 1;
-    n += c * c;
-  }
-  n = std::sqrt(n);
-  const double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
-  const double d[3] = {sigma, 1, 1 / sigma};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      a[3 * i + j] = 0;
-      for (int k = 0; k < 3; ++k) a[3 * i + j] += r[3 * i + k] * d[k] * r[3 * j + k];
-    }
-}
-
 }  // namespace
 
 TEST_SUITE("curvature") {
