@@ -89,3 +89,4 @@ geri_cli_mesh_bad(curvature-to-obj "bunny.obj: per-vertex attributes \\(mean_cur
                   curvature ${MESHES}/bunny.off ${CLI_OUT}/bunny.obj)
 geri_cli_mesh_bad(curvature-rings "rings: value 3 is out of range; expected 1 to 2"
                   curvature ${MESHES}/bunny.off ${CLI_OUT}/never.ply --rings 3)
+geri_cli_bad(unwritable-legend ${BAD}/unwritable-legend.json "legend.png")

@@ -285,6 +285,10 @@ TEST_SUITE("scene_loader") {
     CHECK(loadError(scene("", R"("m": {"visualize": "k1", "range": [1, 1]})", curved)).find("materials.m.range: expected low < high") != std::string::npos);
     CHECK(loadError(scene("", R"("m": {"visualize": "k1", "colormap": "jet"})", curved)).find("unknown colour map \"jet\"") != std::string::npos);
     CHECK(loadError(scene("", R"("m": {"range": [0, 1]})", curved)).find("\"range\" belongs to a \"visualize\" material") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"legend": "bar.png"})", curved)).find("materials.m.legend: \"legend\" belongs to a \"visualize\" material") != std::string::npos);
+    CHECK(loadError(scene("", R"("m": {"visualize": ""})", curved)).find("materials.m.visualize") != std::string::npos);
+    const Scene withLegend = loadSceneFromText(scene("", R"("m": {"visualize": "k1", "legend": "out/bar.png"})", curved), path);
+    CHECK(withLegend.materials[0].visualize.legend == (scratch() / "out/bar.png").string());
     CHECK(loadError(scene("", R"("m": {"visualize": "k1"})", curved, R"(, {"name": "ball", "material": "m", "shape": {"type": "sphere"}})"))
               .find("exact sphere") != std::string::npos);
   }

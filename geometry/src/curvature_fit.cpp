@@ -120,12 +120,7 @@ bool fitHeight(const CurvatureMesh& mesh, uint32_t vertex, const std::vector<uin
 PrincipalField principalByFit(const CurvatureMesh& mesh, int rings, bool withNormals) {
   const size_t vertexCount = mesh.vertexCount;
   PrincipalField field;
-  field.k1.resize(vertexCount);
-  field.k2.resize(vertexCount);
-  field.dir1.resize(vertexCount);
-  field.dir2.resize(vertexCount);
-  field.valid.resize(vertexCount);
-  if (withNormals) field.normal.resize(vertexCount);
+  field.resize(vertexCount, withNormals);
   struct Scratch {
     NeighbourhoodScratch neighbourhood;
     std::vector<uint32_t> neighbours;

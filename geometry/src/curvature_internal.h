@@ -158,6 +158,15 @@ struct PrincipalField {
   std::vector<Vec3f> dir1, dir2;
   std::vector<Vec3d> normal;
   std::vector<uint8_t> valid;
+  // Every field sized for `vertexCount` vertices (normal only when asked for).
+  void resize(size_t vertexCount, bool withNormals) {
+    k1.resize(vertexCount);
+    k2.resize(vertexCount);
+    dir1.resize(vertexCount);
+    dir2.resize(vertexCount);
+    valid.resize(vertexCount);
+    if (withNormals) normal.resize(vertexCount);
+  }
 };
 
 PrincipalField principalByTensor(const CurvatureMesh& mesh, bool withNormals);

@@ -56,11 +56,7 @@ bool faceTensor(const CurvatureMesh& mesh, size_t t, const TriangleGeometry& geo
 PrincipalField principalByTensor(const CurvatureMesh& mesh, bool withNormals) {
   const size_t vertexCount = mesh.vertexCount;
   PrincipalField field;
-  field.k1.resize(vertexCount);
-  field.k2.resize(vertexCount);
-  field.dir1.resize(vertexCount);
-  field.dir2.resize(vertexCount);
-  field.valid.resize(vertexCount);
+  field.resize(vertexCount, false);
   if (withNormals) field.normal.assign(mesh.vertexNormals.begin(), mesh.vertexNormals.end());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 1024), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t v = r.begin(); v < r.end(); ++v) {

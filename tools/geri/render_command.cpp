@@ -75,9 +75,24 @@ int runRender(const RenderArguments& args) {
   const Image image = render(scene, options);
   progress.finish();
 
-  writeExr(image, scene.render.output, scene.render.pixelType);
-  if (!scene.render.preview.empty()) writePreview(image, scene.render.preview);
-  for (const auto& [path, legend] : legends) writeDisplayImage(legend, path);
+  // Each file is written whole or not at all; and if a later one fails, the ones this run
+  // already wrote go too, so that a failed render leaves no partial set of outputs.
+  std::vector<std::string> written;
+  try {
+    writeExr(image, scene.render.output, scene.render.pixelType);
+    written.push_back(scene.render.output);
+    if (!scene.render.preview.empty()) {
+      writePreview(image, scene.render.preview);
+      written.push_back(scene.render.preview);
+    }
+    for (const auto& [path, legend] : legends) {
+      writeDisplayImage(legend, path);
+      written.push_back(path);
+    }
+  } catch (...) {
+    for (const std::string& path : written) std::remove(path.c_str());
+    throw;
+  }
   if (!args.quiet) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", scene.render.output.c_str(), image.width,
