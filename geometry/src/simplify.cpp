@@ -56,6 +56,8 @@ constexpr double kFeatureWeight = 1000.0;
 constexpr double kMinNormalDot = 0.2;
 // Costs below this fraction of d² are rounding noise of the quadric sums and count as 0.
 constexpr double kCostNoise = 1e-14;
+// The optimal placement is taken up to this many edge lengths from the edge's midpoint.
+constexpr double kMaxOptimumDistance = 4.0;
 // DDEM calibration. T (Σ area′·‖n − n′‖², length²) is on Q's scale by construction; 2 was the
 // best of 0.1…10 on fandisk (Hausdorff at 700 / 325 faces 0.0013 / 0.0026, QEM 0.0017 / 0.0028–
 // 0.0032 depending on tie order). C: the paper's area-normalised curvature grows like 1/edge
@@ -95,15 +97,18 @@ struct Quadric {
     const double az = a02 * v.x + a12 * v.y + a22 * v.z;
     return v.x * ax + v.y * ay + v.z * az + 2.0 * (b0 * v.x + b1 * v.y + b2 * v.z) + c;
   }
-  // v = −A⁻¹b when A is well conditioned: det(A) against (trace/3)³, i.e. the product of the
-  // eigenvalues against that of their mean (scale-free; 1e-4 ≈ smallest/largest eigenvalue 2e-3).
+  // v = −A⁻¹b when A is invertible in practice: det(A) against (trace/3)³, i.e. the product of
+  // the eigenvalues against that of their mean (scale-free; 1e-6 ≈ smallest/largest eigenvalue
+  // 3e-7). A stricter bound (1e-4, as this was) sends the gently curved parts of dense smooth
+  // meshes, whose quadrics are nearly flat, to the endpoint fallback: on the 1.4M-face test mesh
+  // at 10 % that cost 10 % in Hausdorff distance, and 20 % on the armadillo at 1 %.
   bool optimum(Vec3d& v) const {
     const double scale = (a00 + a11 + a22) / 3.0;
     if (!(scale > 0)) return false;
     const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
     const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
     const double det = a00 * c00 + a01 * c01 + a02 * c02;
-    if (!(std::fabs(det) > 1e-4 * scale * scale * scale)) return false;
+    if (!(std::fabs(det) > 1e-6 * scale * scale * scale)) return false;
     const double inv = -1.0 / det;
     v = {inv * (c00 * b0 + c01 * b1 + c02 * b2), inv * (c01 * b0 + c11 * b1 + c12 * b2),
          inv * (c02 * b0 + c12 * b1 + c22 * b2)};
@@ -671,11 +676,12 @@ Collapse Simplifier::evaluate(uint32_t a, uint32_t b) {
   const Vec3d pa = positions_[a], pb = positions_[b];
   result.featureCollapse = fa != 0 || fb != 0;
   if (fa == 0 && fb == 0) {
-    // Free: the optimum if A is invertible and the point stays near the edge, else the best of
-    // the endpoints and the midpoint.
+    // Free: the optimum if A is invertible and the point stays within a few edge lengths of the
+    // edge (further out, a nearly singular quadric is extrapolating), else the best of the
+    // endpoints and the midpoint.
     Vec3d best;
     const Vec3d mid = lerp(pa, pb, 0.5);
-    if (!q.optimum(best) || length(best - mid) > length(pb - pa)) {
+    if (!q.optimum(best) || length(best - mid) > kMaxOptimumDistance * length(pb - pa)) {
       const double ca = q.evaluate(pa), cb = q.evaluate(pb), cm = q.evaluate(mid);
       best = ca <= cb && ca <= cm ? pa : (cb <= cm ? pb : mid);
     }
