@@ -117,5 +117,6 @@ std::array<double, N> Track<N>::evaluate(double t) const {
 
 template struct Track<1>;
 template struct Track<3>;
+template struct Track<4>;
 
 }  // namespace geri

@@ -7,6 +7,7 @@
 #include "geri/geometry/shapes.h"
 #include "geometry_ops_internal.h"
 #include "json_reader.h"
+#include "object_mesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -549,7 +550,7 @@ class SceneLoader {
           processed = runPipeline(objNode, *source, ops, meshPath.empty() ? file_ : meshPath, object.name, scene);
           source = &processed;
         }
-        object.mesh = toWorldTriangles(*source, object.worldFromObject);
+        detail::setObjectMesh(object, *source);
         assignMaterials(objNode, *source, meshPath, object, scene);
       }
       scene.objects.push_back(std::move(object));
@@ -588,29 +589,6 @@ class SceneLoader {
     if (out.faceCount() == 0) objNode.fail("the geometry operations left no faces");
     if (out.normals.empty()) computeVertexNormals(out);
     return out;
-  }
-
-  static TriangleMesh toWorldTriangles(const PolygonMesh& mesh, const Transform& worldFromObject) {
-    TriangleMesh t = toTriangleMesh(mesh);
-    for (Vec3f& p : t.positions) p = worldFromObject.applyToPoint(p);
-    // A mirroring transform turns faces inside out; flip winding so geometric normals stay outward.
-    if (worldFromObject.determinant3x3() < 0)
-      for (size_t k = 0; k + 2 < t.triangles.size(); k += 3) std::swap(t.triangles[k + 1], t.triangles[k + 2]);
-    for (Vec3f& n : t.normals) {
-      const Vec3f w = worldFromObject.applyToNormal(n);
-      const float l = length(w);
-      n = l > 0 ? w / l : Vec3f(0, 0, 1);
-    }
-    // Vector attributes (principal directions, the affine normal) turn with the object; scalars
-    // stay in the object's own units.
-    for (VertexAttribute& a : t.vertexAttributes) {
-      if (a.components != 3) continue;
-      for (size_t k = 0; k + 2 < a.values.size(); k += 3) {
-        const Vec3f w = worldFromObject.applyToVector(Vec3f(a.values[k], a.values[k + 1], a.values[k + 2]));
-        a.values[k] = w.x, a.values[k + 1] = w.y, a.values[k + 2] = w.z;
-      }
-    }
-    return t;
   }
 
   // Per-triangle scene materials: the object's own, else those the mesh file brings.

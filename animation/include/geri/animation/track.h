@@ -1,6 +1,5 @@
 // Keyframe tracks: a value of N components as a function of time, by the interpolations
-// animation packages offer. Not yet read from scene files (the scene-format half of animation
-// is future work); the curves themselves are complete and tested.
+// animation packages offer.
 #pragma once
 
 #include <array>
@@ -43,5 +42,6 @@ struct Track {
 
 extern template struct Track<1>;
 extern template struct Track<3>;
+extern template struct Track<4>;  // quaternion components, for glTF's cubic-spline rotations
 
 }  // namespace geri

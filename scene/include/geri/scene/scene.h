@@ -7,6 +7,7 @@
 #include "geri/core/vec.h"
 #include "geri/geometry/mesh.h"
 #include "geri/geometry/pipeline.h"
+#include "geri/scene/motion.h"
 
 #include <cstdint>
 #include <string>
@@ -21,6 +22,13 @@ enum class PixelFilter { Box, Tent, Gaussian };
 
 enum class ExrPixelType { Half, Float };
 
+// The frames a render covers: start, start + step, … up to end (inclusive), frame k at time
+// k / fps seconds.
+struct FrameRange {
+  int start = 0, end = 0, step = 1;
+  int count() const { return end < start ? 0 : (end - start) / step + 1; }
+};
+
 struct RenderSettings {
   int width = 640;
   int height = 360;
@@ -28,13 +36,21 @@ struct RenderSettings {
   int maxDepth = 5;  // secondary-ray generations: 0 shades camera hits only
   int lightSamples = 16;  // per area light and shading point, stratified
   uint64_t seed = 0;
-  std::string output;        // absolute or relative to the working directory (resolved by the loader)
-  std::string preview;       // PNG path, empty for none
+  // Absolute or relative to the working directory (resolved by the loader). A "####" run (as
+  // many digits as #s) or a printf-style %d / %0Nd in the file name stands for the frame number.
+  std::string output;
+  std::string preview;       // PNG path, empty for none; takes a frame pattern as output does
   // Built-in AOVs (Z, N, albedo, objectId) and names of per-vertex mesh attributes (see
   // aovChannels() in renderer/render.h).
   std::vector<std::string> aovs;
   PixelFilter filter = PixelFilter::Box;
   ExrPixelType pixelType = ExrPixelType::Half;
+  FrameRange frames;
+  double fps = 24;
+  // Motion blur: the shutter is open over [frame + shutterOpen, frame + shutterClose] in frame
+  // units; each camera sample gets its own time in there. Equal: no blur.
+  float shutterOpen = 0, shutterClose = 0;
+  bool motionBlur() const { return shutterClose > shutterOpen; }
 };
 
 struct Camera {
@@ -126,12 +142,16 @@ enum class ShapeKind { Mesh, Sphere };
 struct Object {
   std::string name;
   ShapeKind kind = ShapeKind::Mesh;
-  // Mesh: world-space triangles; triangleMaterials holds scene material indices (never -1).
+  // Mesh: triangles in world space, or in object space for an object that moves
+  // (placement.animated()); triangleMaterials holds scene material indices (never -1).
   TriangleMesh mesh;
   int material = -1;  // the object's material (scene index); for meshes also in triangleMaterials
   // Sphere: exact, radius `radius` about the object-space origin, under worldFromObject.
   float radius = 1.0f;
+  // The placement at time 0 (the loader bakes it into a still mesh), and over time.
   Transform worldFromObject;
+  Placement placement;
+  bool moves() const { return placement.animated(); }
 };
 
 struct Scene {
@@ -144,6 +164,12 @@ struct Scene {
   std::vector<Texture> textures;  // each (path, colour, wrap) once
   std::vector<Light> lights;
   std::vector<Object> objects;
+  // What moves besides objects: the camera's keys, and per light and per material (indexed as
+  // lights and materials, or empty when nothing of that kind is animated).
+  CameraMotion cameraMotion;
+  std::vector<LightMotion> lightMotions;
+  std::vector<MaterialMotion> materialMotions;
+  bool animated() const;
   std::vector<std::string> warnings;  // repairs made on load (e.g. degenerate faces dropped)
   struct GeometryStage {
     std::string object;
