@@ -4,8 +4,14 @@ add_library(geri_scene STATIC
   src/load_scene.cpp
   src/geometry_ops.cpp
   src/height_field.cpp
+  src/motion.cpp
+  src/frame.cpp
+  src/object_mesh.cpp
+  src/gltf_import.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# OpenImageIO only for displacement textures (src/height_field.cpp).
-target_link_libraries(geri_scene PUBLIC geri_geometry PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+# OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for
+# src/gltf_import.cpp.
+target_link_libraries(geri_scene PUBLIC geri_geometry geri_animation
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF)
 geri_target_defaults(geri_scene)

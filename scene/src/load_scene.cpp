@@ -5,6 +5,7 @@
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/shapes.h"
+#include "gltf_import.h"
 #include "geometry_ops_internal.h"
 #include "json_reader.h"
 #include "object_mesh.h"
@@ -26,6 +27,8 @@ namespace {
 using detail::childPath;
 using detail::didYouMean;
 using detail::elementPath;
+using detail::GltfInclude;
+using detail::importGltf;
 using detail::joinQuoted;
 using detail::JsonDocument;
 using detail::Node;
@@ -69,7 +72,8 @@ class SceneLoader {
     scene.file = file_;
     Node root(doc_, file_, doc_.root, "");
     if (!doc_.root.is_object()) root.fail("the scene must be a JSON object");
-    ObjectReader top(root, {"version", "render", "camera", "ambient", "background", "materials", "lights", "objects"});
+    ObjectReader top(root, {"version", "render", "camera", "ambient", "background", "materials", "lights", "objects",
+                            "include"});
     top.finish();
     if (auto v = top.optional("version")) v->integer(1, 1);
     if (auto r = top.optional("render")) readRender(*r, scene.render);
@@ -78,7 +82,9 @@ class SceneLoader {
     if (auto b = top.optional("background")) scene.background = b->colour();
     if (auto m = top.optional("materials")) readMaterials(*m, scene);
     if (auto l = top.optional("lights")) readLights(*l, scene);
-    readObjects(top.get("objects"), scene);
+    // Objects come from "objects", from glTF includes, or both.
+    if (top.has("objects") || !top.has("include")) readObjects(top.get("objects"), scene);
+    if (auto i = top.optional("include")) readIncludes(*i, scene, top.has("camera"));
     checkAttributeAovs(scene);
     checkVisualizations(scene);
     if (scene.render.output.empty()) scene.render.output = resolve(fs::path(file_).stem().string() + ".exr");
@@ -473,6 +479,45 @@ class SceneLoader {
     if (mesh->faceCount() == 0) node.fail("mesh \"" + path + "\" has no faces left to render");
     if (mesh->normals.empty()) computeVertexNormals(*mesh);
     return *meshCache_.emplace(path, std::move(mesh)).first->second;
+  }
+
+  // "include": a glTF file name, an object {"file", "transform", "camera", "light_scale"}, or an
+  // array of either.
+  void readIncludes(const Node& node, Scene& scene, bool sceneHasCamera) {
+    std::vector<Node> entries;
+    if (node.value().is_array()) {
+      for (size_t i = 0; i < node.size(); ++i) entries.push_back(node.element(i));
+    } else {
+      entries.push_back(node);
+    }
+    bool cameraTaken = sceneHasCamera;
+    for (const Node& e : entries) {
+      GltfInclude include;
+      include.sceneFile = file_;
+      include.where = e.path();
+      Node fileNode = e;
+      if (e.value().is_object()) {
+        ObjectReader o(e, {"file", "transform", "camera", "light_scale"});
+        o.finish();
+        fileNode = o.get("file");
+        if (auto t = o.optional("transform")) include.placement.matrix = readTransform(*t);
+        if (auto c = o.optional("camera")) {
+          if (cameraTaken)
+            c->fail(sceneHasCamera ? "the scene has a \"camera\" block already; remove it to use a glTF camera"
+                                   : "another include already provides the camera");
+          cameraTaken = true;
+          if (c->value().is_string()) include.cameraName = c->nonEmptyString();
+          else include.cameraIndex = int(c->integer(0, 1 << 20));
+        }
+        if (auto l = o.optional("light_scale")) include.lightScale = float(l->number(0, 1e12));
+      } else if (!e.value().is_string()) {
+        e.fail("expected a glTF file name or an object with \"file\"");
+      }
+      include.path = resolve(fileNode.nonEmptyString());
+      std::error_code ec;
+      if (!fs::is_regular_file(include.path, ec)) fileNode.fail("glTF file \"" + include.path + "\" does not exist or is not a file");
+      importGltf(include, scene);
+    }
   }
 
   void readObjects(const Node& node, Scene& scene) {

@@ -34,6 +34,12 @@ struct Vec3Curve {
   Vec3f at(double t) const;
 };
 
+inline Vec3Curve unitScale() {
+  Vec3Curve c;
+  c.constant = Vec3f(1.0f);
+  return c;
+}
+
 struct ScalarCurve {
   float constant = 0;
   std::optional<Track<1>> track;
@@ -71,7 +77,7 @@ struct TransformLayer {
   std::optional<Transform> matrix;
   Vec3Curve translate;
   RotationCurve rotate;
-  Vec3Curve scale{Vec3f(1.0f)};
+  Vec3Curve scale = unitScale();
   Quaternion base;  // FollowPath, LookAt: the rotation applied before the orienting one
   bool animated() const { return !matrix && (translate.animated() || rotate.animated() || scale.animated()); }
   Transform at(double t) const;
