@@ -8,6 +8,7 @@ add_library(geri_scene STATIC
   src/frame.cpp
   src/object_mesh.cpp
   src/gltf_import.cpp
+  src/animation_reader.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for

@@ -7,6 +7,7 @@
 #include "geri/geometry/shapes.h"
 #include "gltf_import.h"
 #include "geometry_ops_internal.h"
+#include "animation_reader.h"
 #include "json_reader.h"
 #include "object_mesh.h"
 
@@ -39,6 +40,7 @@ constexpr int kMaxImageSide = 32768;
 constexpr int64_t kMaxPixels = int64_t(1) << 28;
 constexpr int kMaxSpp = 1 << 20;
 constexpr int kMaxDepth = 64;
+constexpr int kMaxFrame = 9999999;
 
 
 namespace fs = std::filesystem;
@@ -77,7 +79,7 @@ class SceneLoader {
     top.finish();
     if (auto v = top.optional("version")) v->integer(1, 1);
     if (auto r = top.optional("render")) readRender(*r, scene.render);
-    if (auto c = top.optional("camera")) readCamera(*c, scene.camera);
+    if (auto c = top.optional("camera")) readCamera(*c, scene.camera, scene.cameraMotion);
     if (auto a = top.optional("ambient")) scene.ambient = a->colour();
     if (auto b = top.optional("background")) scene.background = b->colour();
     if (auto m = top.optional("materials")) readMaterials(*m, scene);
@@ -182,7 +184,7 @@ class SceneLoader {
 
   void readRender(const Node& node, RenderSettings& r) {
     ObjectReader o(node, {"width", "height", "spp", "max_depth", "light_samples", "seed", "output", "preview", "aovs",
-                          "filter", "pixel_type"});
+                          "filter", "pixel_type", "frames", "shutter"});
     o.finish();
     if (auto v = o.optional("width")) r.width = int(v->integer(1, kMaxImageSide));
     if (auto v = o.optional("height")) r.height = int(v->integer(1, kMaxImageSide));
@@ -216,6 +218,23 @@ class SceneLoader {
       else if (f == "gaussian") r.filter = PixelFilter::Gaussian;
       else v->fail("unknown filter \"" + f + "\"" + didYouMean(f, choices) + "; expected one of " + joinQuoted(choices));
     }
+    if (auto v = o.optional("frames")) {
+      ObjectReader f(*v, {"start", "end", "step", "fps"});
+      f.finish();
+      if (auto x = f.optional("start")) r.frames.start = int(x->integer(0, kMaxFrame));
+      r.frames.end = r.frames.start;
+      if (auto x = f.optional("end")) r.frames.end = int(x->integer(0, kMaxFrame));
+      if (auto x = f.optional("step")) r.frames.step = int(x->integer(1, kMaxFrame));
+      if (auto x = f.optional("fps")) r.fps = x->number(1e-6, 1e6);
+      if (r.frames.end < r.frames.start) v->fail("\"end\" comes before \"start\"; expected start ≤ end");
+    }
+    if (auto v = o.optional("shutter")) {
+      v->expectArray();
+      if (v->size() != 2) v->fail("expected [open, close] in frames (e.g. [0, 0.5] for a half-frame shutter)");
+      r.shutterOpen = float(v->element(0).number(-1, 1));
+      r.shutterClose = float(v->element(1).number(-1, 1));
+      if (r.shutterClose < r.shutterOpen) v->fail("the shutter closes before it opens; expected open ≤ close");
+    }
     if (auto v = o.optional("pixel_type")) {
       const std::string t = v->string();
       if (t == "half") r.pixelType = ExrPixelType::Half;
@@ -224,8 +243,8 @@ class SceneLoader {
     }
   }
 
-  void readCamera(const Node& node, Camera& c) {
-    ObjectReader o(node, {"position", "look_at", "up", "fov_y", "aperture_radius", "focus_distance"});
+  void readCamera(const Node& node, Camera& c, CameraMotion& motion) {
+    ObjectReader o(node, {"position", "look_at", "up", "fov_y", "aperture_radius", "focus_distance", "animation"});
     o.finish();
     if (auto v = o.optional("aperture_radius")) c.apertureRadius = float(v->number(0, 1e6));
     if (auto v = o.optional("focus_distance")) {
@@ -243,6 +262,7 @@ class SceneLoader {
     if (!(length(forward) > 0)) node.fail("\"position\" and \"look_at\" are the same point; expected distinct points");
     if (!(length(cross(forward, c.up)) > 1e-6f * length(forward) * length(c.up)))
       node.fail("\"up\" is zero or parallel to the viewing direction; expected a vector across it");
+    if (auto a = o.optional("animation")) motion = detail::readCameraAnimation(*a, c);
   }
 
   void readMaterials(const Node& node, Scene& scene) {
@@ -251,7 +271,7 @@ class SceneLoader {
       const Node m = node.member(it.key());
       ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "reflectivity", "transparency", "ior", "opacity",
                          "kd_texture", "ks_texture", "emission_texture", "normal_texture", "bump_texture",
-                         "bump_scale", "wrap", "visualize", "range", "colormap", "legend"});
+                         "bump_scale", "wrap", "visualize", "range", "colormap", "legend", "animation"});
       o.finish();
       Material mat;
       mat.name = it.key();
@@ -328,6 +348,11 @@ class SceneLoader {
         if (o.has("colormap")) m.member("colormap").fail("\"colormap\" belongs to a \"visualize\" material");
         if (o.has("legend")) m.member("legend").fail("\"legend\" belongs to a \"visualize\" material");
       }
+      if (auto a = o.optional("animation")) {
+        if (!mat.visualize.attribute.empty()) a->fail("a \"visualize\" material takes its colours from the attribute; it cannot be animated");
+        scene.materialMotions.resize(scene.materials.size() + 1);
+        scene.materialMotions.back() = detail::readMaterialAnimation(*a);
+      }
       materialIndex_[mat.name] = int(scene.materials.size());
       scene.materials.push_back(mat);
     }
@@ -343,19 +368,19 @@ class SceneLoader {
       const std::string type = typeNode.string();
       Light light;
       if (type == "point") {
-        ObjectReader o(l, {"type", "position", "intensity"});
+        ObjectReader o(l, {"type", "animation", "position", "intensity"});
         o.finish();
         light.type = LightType::Point;
         light.position = o.get("position").vec3();
         light.intensity = o.get("intensity").colour();
       } else if (type == "directional") {
-        ObjectReader o(l, {"type", "direction", "intensity"});
+        ObjectReader o(l, {"type", "animation", "direction", "intensity"});
         o.finish();
         light.type = LightType::Directional;
         light.direction = o.get("direction").direction();
         light.intensity = o.get("intensity").colour();
       } else if (type == "spot") {
-        ObjectReader o(l, {"type", "position", "direction", "inner_angle", "outer_angle", "intensity"});
+        ObjectReader o(l, {"type", "animation", "position", "direction", "inner_angle", "outer_angle", "intensity"});
         o.finish();
         light.type = LightType::Spot;
         light.position = o.get("position").vec3();
@@ -366,7 +391,7 @@ class SceneLoader {
         if (!(light.innerAngle <= light.outerAngle) || !(light.outerAngle > 0))
           l.fail("spot light needs 0 <= inner_angle <= outer_angle, outer_angle > 0 (degrees)");
       } else if (type == "quad") {
-        ObjectReader o(l, {"type", "corner", "edge1", "edge2", "intensity"});
+        ObjectReader o(l, {"type", "animation", "corner", "edge1", "edge2", "intensity"});
         o.finish();
         light.type = LightType::Quad;
         light.corner = o.get("corner").vec3();
@@ -377,7 +402,7 @@ class SceneLoader {
         if (!(length(n) > 1e-12f * length(light.edge1) * length(light.edge2)) || !(length(n) > 0))
           l.fail("quad light edges are zero or parallel; expected two edges spanning a parallelogram");
       } else if (type == "sphere") {
-        ObjectReader o(l, {"type", "position", "radius", "intensity"});
+        ObjectReader o(l, {"type", "animation", "position", "radius", "intensity"});
         o.finish();
         light.type = LightType::Sphere;
         light.position = o.get("position").vec3();
@@ -389,13 +414,20 @@ class SceneLoader {
         typeNode.fail("unknown light type \"" + type + "\"" + didYouMean(type, choices) + "; expected one of " +
                       joinQuoted(choices));
       }
+      if (l.value().contains("animation")) {
+        scene.lightMotions.resize(scene.lights.size() + 1);
+        scene.lightMotions.back() = detail::readLightAnimation(l.member("animation"), light);
+      }
       scene.lights.push_back(light);
     }
   }
 
-  Transform readTransform(const Node& node) {
+  // A "transform" block; `parts`, when given, receives its translate, rotate and scale (for an
+  // animation to start from) and `matrix` whether it was a matrix instead.
+  Transform readTransform(const Node& node, detail::TransformParts* parts = nullptr, bool* matrix = nullptr) {
     ObjectReader o(node, {"translate", "rotate", "scale", "matrix"});
     o.finish();
+    if (matrix) *matrix = o.has("matrix");
     if (auto m = o.optional("matrix")) {
       if (o.has("translate") || o.has("rotate") || o.has("scale"))
         node.fail("\"matrix\" cannot be combined with \"translate\", \"rotate\" or \"scale\"");
@@ -426,28 +458,17 @@ class SceneLoader {
       else v = s->vec3();
       if (v.x == 0 || v.y == 0 || v.z == 0) s->fail("scale must be non-zero on every axis");
       scale = Transform::scale(v);
+      if (parts) parts->scale = v;
     }
     if (auto r = o.optional("rotate")) {
-      if (r->value().is_object() && r->value().contains("quaternion")) {
-        ObjectReader q(*r, {"quaternion"});
-        q.finish();
-        const Node qn = q.get("quaternion");
-        qn.expectArray();
-        if (qn.size() != 4) qn.fail("expected 4 numbers [w, x, y, z]");
-        double wxyz[4];
-        for (size_t i = 0; i < 4; ++i) wxyz[i] = qn.element(i).number();
-        const double norm = std::sqrt(wxyz[0] * wxyz[0] + wxyz[1] * wxyz[1] + wxyz[2] * wxyz[2] + wxyz[3] * wxyz[3]);
-        if (!(norm > 1e-12)) qn.fail("quaternion is zero; expected a unit quaternion");
-        rotate = Transform::rotateQuaternion(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
-      } else {
-        ObjectReader ax(*r, {"axis", "angle"});
-        ax.finish();
-        const Vec3f axis = ax.get("axis").vec3();
-        if (!(length(axis) > 0)) ax.get("axis").fail("rotation axis is zero; expected a non-zero vector");
-        rotate = Transform::rotate(axis, ax.get("angle").number());
-      }
+      const Quaternion q = detail::readRotation(*r);
+      rotate = Transform::rotateQuaternion(q.w, q.x, q.y, q.z);
+      if (parts) parts->rotate = q;
     }
-    if (auto t = o.optional("translate")) translate = Transform::translate(t->vec3());
+    if (auto t = o.optional("translate")) {
+      translate = Transform::translate(t->vec3());
+      if (parts) parts->translate = t->vec3();
+    }
     return translate * rotate * scale;
   }
 
@@ -525,13 +546,25 @@ class SceneLoader {
     std::set<std::string> names;
     for (size_t i = 0; i < node.size(); ++i) {
       const Node objNode = node.element(i);
-      ObjectReader o(objNode, {"name", "material", "mesh", "shape", "transform", "geometry"});
+      ObjectReader o(objNode, {"name", "material", "mesh", "shape", "transform", "geometry", "animation"});
       o.finish();
       Object object;
       const Node nameNode = o.get("name");
       object.name = nameNode.nonEmptyString();
       if (!names.insert(object.name).second) nameNode.fail("object name \"" + object.name + "\" is used twice");
-      if (auto t = o.optional("transform")) object.worldFromObject = readTransform(*t);
+      detail::TransformParts parts;
+      bool placedByMatrix = false;
+      if (auto t = o.optional("transform")) object.worldFromObject = readTransform(*t, &parts, &placedByMatrix);
+      TransformLayer placement;
+      if (auto a = o.optional("animation")) {
+        if (placedByMatrix)
+          a->fail("an object placed by a \"matrix\" cannot be animated; give its transform as translate, rotate and scale");
+        placement = detail::readObjectAnimation(*a, parts);
+        object.worldFromObject = placement.at(0.0);
+      } else {
+        placement.matrix = object.worldFromObject;
+      }
+      object.placement.layers.push_back(placement);
       if (auto m = o.optional("material")) object.material = materialFor(*m);
       if (o.has("mesh") == o.has("shape")) objNode.fail("an object needs exactly one of \"mesh\" or \"shape\"");
 
