@@ -2,6 +2,8 @@
 
 #include "geri/core/error.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -101,28 +103,54 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(const Scene& scene, int threads) {
+Transform GeometryRecord::worldFromObjectAt(float time) const {
+  if (steps.size() == 1) return steps[0];
+  const float f = std::fmin(std::fmax(time, 0.0f), 1.0f) * float(steps.size() - 1);
+  const size_t i = std::min(steps.size() - 2, size_t(f));
+  const double s = double(f) - double(i);
+  std::array<double, 16> m;
+  for (size_t k = 0; k < 16; ++k) m[k] = (1 - s) * steps[i].rowMajor()[k] + s * steps[i + 1].rowMajor()[k];
+  return Transform(m);
+}
+
+EmbreeScene::EmbreeScene(const Scene& scene, int threads, int timeSteps) : timeSteps_(std::max(1, timeSteps)) {
   const std::string config = "threads=" + std::to_string(threads > 0 ? threads : 0);
   device_.reset(rtcNewDevice(config.c_str()));
   if (!device_) throw RuntimeError("cannot create the Embree device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device_.get(), recordDeviceError, &error_);
-  scene_.reset(rtcNewScene(device_.get()));
-  throwIfFailed("creating the scene");
-  rtcSetSceneBuildQuality(scene_.get(), RTC_BUILD_QUALITY_MEDIUM);
+  auto newScene = [&] {
+    std::unique_ptr<RTCSceneTy, SceneRelease> s(rtcNewScene(device_.get()));
+    throwIfFailed("creating a scene");
+    rtcSetSceneBuildQuality(s.get(), RTC_BUILD_QUALITY_MEDIUM);
+    return s;
+  };
+  top_ = newScene();
 
   // Reserve first: records hold pointers into spheres_.
   size_t sphereCount = 0;
-  for (const Object& o : scene.objects) sphereCount += o.kind == ShapeKind::Sphere;
+  bool animated = false;
+  for (const Object& o : scene.objects) {
+    sphereCount += o.kind == ShapeKind::Sphere;
+    animated = animated || o.moves();
+  }
   spheres_.reserve(sphereCount);
   records_.resize(scene.objects.size());
+  instances_.assign(scene.objects.size(), nullptr);
+  RTCScene still = top_.get();
+  if (animated) {
+    children_.push_back(newScene());
+    still = children_.back().get();
+  }
 
   Vec3f lo(INFINITY), hi(-INFINITY);
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& object = scene.objects[i];
-    const unsigned geomID = unsigned(i);
+    // A moving object's geometry sits in its own scene, in object space, at ID 0.
+    const Transform placed = object.moves() ? Transform() : object.worldFromObject;
+    const unsigned geomID = object.moves() ? 0u : unsigned(i);
     RTCGeometry geometry;
     if (object.kind == ShapeKind::Sphere) {
-      spheres_.push_back({object.worldFromObject, object.worldFromObject.inverse(), object.radius, geomID});
+      spheres_.push_back({placed, placed.inverse(), object.radius, geomID});
       SphereData* s = &spheres_.back();
       geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
       rtcSetGeometryUserPrimitiveCount(geometry, 1);
@@ -131,9 +159,9 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads) {
       rtcSetGeometryIntersectFunction(geometry, sphereIntersect);
       rtcSetGeometryOccludedFunction(geometry, sphereOccluded);
       records_[i].sphere = s;
-      for (int c = 0; c < 8; ++c) {
+      for (int c = 0; c < 8 && !object.moves(); ++c) {
         const float r = object.radius;
-        const Vec3f w = object.worldFromObject.applyToPoint({(c & 1) ? r : -r, (c & 2) ? r : -r, (c & 4) ? r : -r});
+        const Vec3f w = placed.applyToPoint({(c & 1) ? r : -r, (c & 2) ? r : -r, (c & 4) ? r : -r});
         lo = min(lo, w);
         hi = max(hi, w);
       }
@@ -147,21 +175,73 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads) {
       throwIfFailed("allocating geometry buffers");
       std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
       std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(uint32_t));
-      for (const Vec3f& p : mesh.positions) {
-        lo = min(lo, p);
-        hi = max(hi, p);
+      for (size_t k = 0; k < mesh.positions.size() && !object.moves(); ++k) {
+        lo = min(lo, mesh.positions[k]);
+        hi = max(hi, mesh.positions[k]);
       }
     }
     records_[i].objectIndex = int(i);
     records_[i].object = &object;
     rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(scene_.get(), geometry, geomID);
+    if (!object.moves()) {
+      rtcAttachGeometryByID(still, geometry, geomID);
+      rtcReleaseGeometry(geometry);
+      throwIfFailed("creating geometry");
+      continue;
+    }
+    children_.push_back(newScene());
+    RTCScene own = children_.back().get();
+    rtcAttachGeometryByID(own, geometry, 0);
     rtcReleaseGeometry(geometry);
-    throwIfFailed("creating geometry");
+    rtcCommitScene(own);  // the object's BVH: built once, whatever the frames
+    throwIfFailed("building an object's acceleration structure");
+    RTCGeometry instance = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, own);
+    rtcSetGeometryTimeStepCount(instance, unsigned(timeSteps_));
+    rtcAttachGeometryByID(top_.get(), instance, unsigned(i));
+    rtcReleaseGeometry(instance);  // the top scene keeps it
+    instances_[i] = instance;
+    records_[i].steps.assign(size_t(timeSteps_), object.worldFromObject);
+    throwIfFailed("creating an instance");
   }
-  rtcCommitScene(scene_.get());
-  throwIfFailed("building the acceleration structure");
-  if (!scene.objects.empty()) extent_ = std::fmax(length(hi - lo), 1e-30f);
+  if (animated) {
+    rtcCommitScene(still);
+    throwIfFailed("building the acceleration structure");
+    RTCGeometry instance = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, still);
+    const float identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, identity);
+    rtcCommitGeometry(instance);
+    stillInstance_ = unsigned(scene.objects.size());
+    rtcAttachGeometryByID(top_.get(), instance, stillInstance_);
+    rtcReleaseGeometry(instance);
+    throwIfFailed("creating an instance");
+    // The top level is built by place(), once the moving objects have their transforms.
+  } else {
+    rtcCommitScene(top_.get());
+    throwIfFailed("building the acceleration structure");
+  }
+  if (!scene.objects.empty() && lo.x <= hi.x) extent_ = std::fmax(length(hi - lo), 1e-30f);
+}
+
+void EmbreeScene::place(const std::vector<std::vector<Transform>>& steps) {
+  bool any = false;
+  for (size_t i = 0; i < instances_.size(); ++i) {
+    if (!instances_[i]) continue;
+    any = true;
+    if (steps[i].size() != size_t(timeSteps_)) throw RuntimeError("place(): wrong number of time steps");
+    for (size_t k = 0; k < steps[i].size(); ++k) {
+      const auto& m = steps[i][k].rowMajor();
+      float rowMajor[12];
+      for (int e = 0; e < 12; ++e) rowMajor[e] = float(m[size_t(e)]);
+      rtcSetGeometryTransform(instances_[i], unsigned(k), RTC_FORMAT_FLOAT3X4_ROW_MAJOR, rowMajor);
+    }
+    rtcCommitGeometry(instances_[i]);
+    records_[i].steps = steps[i];
+  }
+  if (!any) return;
+  rtcCommitScene(top_.get());
+  throwIfFailed("building the top-level acceleration structure");
 }
 
 void EmbreeScene::throwIfFailed(const char* during) {

@@ -24,16 +24,35 @@ struct GeometryRecord {
   int objectIndex = -1;
   const Object* object = nullptr;
   const SphereData* sphere = nullptr;  // set for spheres
+  // Moving objects are instances: their placement at each of the frame's time steps (one
+  // without motion blur), interpolated linearly between steps as Embree does.
+  std::vector<Transform> steps;
+  bool instanced() const { return !steps.empty(); }
+  Transform worldFromObjectAt(float time) const;
 };
 
+// Still scenes are one flat Embree scene. Animated ones keep every mesh's acceleration
+// structure for the whole sequence: each moving object is its own scene under an instance, the
+// still objects share one scene under an identity instance, and a frame only moves instances and
+// rebuilds the small top level.
 class EmbreeScene {
  public:
-  EmbreeScene(const Scene& scene, int threads);
+  // `timeSteps`: the transforms per moving object and frame (≥ 2 for motion blur).
+  EmbreeScene(const Scene& scene, int threads, int timeSteps);
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  RTCScene handle() const { return scene_.get(); }
-  const GeometryRecord& geometry(unsigned geomID) const { return records_[geomID]; }
+  // Places the moving objects: per object (indexed as scene.objects), its transforms at the
+  // time steps, ignored for still objects; then rebuilds the top level.
+  void place(const std::vector<std::vector<Transform>>& steps);
+
+  RTCScene handle() const { return top_.get(); }
+  // The record of a hit: by its instance where it has one.
+  const GeometryRecord& geometry(const RTCHit& hit) const {
+    const unsigned inst = hit.instID[0];
+    if (inst == RTC_INVALID_GEOMETRY_ID || inst == stillInstance_) return records_[hit.geomID];
+    return records_[inst];
+  }
   // A length scale of the scene (bounding-box diagonal), for epsilons that must be relative.
   float extent() const { return extent_; }
 
@@ -48,7 +67,11 @@ class EmbreeScene {
   };
   // Owned through unique_ptr so a constructor that throws half-way still releases them.
   std::unique_ptr<RTCDeviceTy, DeviceRelease> device_;
-  std::unique_ptr<RTCSceneTy, SceneRelease> scene_;
+  std::unique_ptr<RTCSceneTy, SceneRelease> top_;
+  std::vector<std::unique_ptr<RTCSceneTy, SceneRelease>> children_;  // moving objects', still objects'
+  std::vector<RTCGeometry> instances_;  // per object: its instance (owned by top_), or null
+  unsigned stillInstance_ = RTC_INVALID_GEOMETRY_ID;
+  int timeSteps_ = 1;
   std::vector<GeometryRecord> records_;
   std::vector<SphereData> spheres_;
   float extent_ = 1.0f;

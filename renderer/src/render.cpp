@@ -5,6 +5,7 @@
 #include "geri/renderer/camera.h"
 #include "geri/renderer/phong.h"
 #include "geri/renderer/ray_offset.h"
+#include "geri/scene/frame.h"
 #include "sampling.h"
 
 #include <tbb/blocked_range.h>
@@ -17,7 +18,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
+#include <optional>
 
 namespace geri {
 
@@ -134,12 +137,28 @@ struct SurfaceHit {
   bool hasUv = false;     // texture coordinates: meshes with UVs, spheres
   Vec2f uv{0, 0};
   Vec3f dpdu{0, 0, 0}, dpdv{0, 0, 0};  // the surface's derivatives by u and v (zero if degenerate)
+  std::optional<Transform> worldFromObject;  // a moving object's placement at the ray's time
 };
 
-SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, const Vec3f& origin,
-                     const Vec3f& direction) {
-  const detail::GeometryRecord& record = embree.geometry(rh.hit.geomID);
+// A ray's time within the frame's shutter, 0 to 1 (Embree's time), shared by all the rays of
+// one camera sample; and the intersection context they are traced with.
+struct TraceContext {
+  RTCIntersectContext rtc;
+  float time = 0;
+};
+
+SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec3f direction,
+                     float time) {
+  const detail::GeometryRecord& record = embree.geometry(rh.hit);
   SurfaceHit hit;
+  const Vec3f worldDirection = direction;
+  // A moving object's hit is found in its own space and carried out to the world.
+  if (record.instanced()) {
+    hit.worldFromObject = record.worldFromObjectAt(time);
+    const Transform objectFromWorld = hit.worldFromObject->inverse();
+    origin = objectFromWorld.applyToPoint(origin);
+    direction = objectFromWorld.applyToVector(direction);
+  }
   hit.objectIndex = record.objectIndex;
   const Object& object = *record.object;
   if (record.sphere) {
@@ -198,20 +217,28 @@ SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, con
       }
     }
   }
+  if (hit.worldFromObject) {
+    const Transform& w = *hit.worldFromObject;
+    hit.position = w.applyToPoint(hit.position);
+    hit.geometricNormal = normalize(w.applyToNormal(hit.geometricNormal));
+    hit.shadingNormal = normalize(w.applyToNormal(hit.shadingNormal));
+    hit.dpdu = w.applyToVector(hit.dpdu);
+    hit.dpdv = w.applyToVector(hit.dpdv);
+  }
   // Two-sided shading: turn the frame towards the viewer.
-  hit.frontFace = dot(hit.geometricNormal, direction) <= 0;
+  hit.frontFace = dot(hit.geometricNormal, worldDirection) <= 0;
   if (!hit.frontFace) hit.geometricNormal = -hit.geometricNormal;
   if (dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
   return hit;
 }
 
-RTCRayHit makeRay(const Vec3f& origin, const Vec3f& direction, float tfar) {
+RTCRayHit makeRay(const Vec3f& origin, const Vec3f& direction, float tfar, float time) {
   RTCRayHit rh;
   rh.ray.org_x = origin.x; rh.ray.org_y = origin.y; rh.ray.org_z = origin.z;
   rh.ray.dir_x = direction.x; rh.ray.dir_y = direction.y; rh.ray.dir_z = direction.z;
   rh.ray.tnear = 0.0f;
   rh.ray.tfar = tfar;
-  rh.ray.time = 0.0f;
+  rh.ray.time = time;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.id = 0;
   rh.ray.flags = 0;
@@ -230,6 +257,8 @@ inline float schlickFresnel(float ior, float cosThinSide) {
 
 // The key of a pixel's lens-sample pattern, from that of its film samples.
 inline uint32_t lensPattern(uint32_t pattern) { return pattern * 0x9e3779b9u + 0x7f4a7c15u; }
+// ... and of its time samples under motion blur.
+inline uint32_t timePattern(uint32_t pattern) { return pattern * 0x85ebca6bu + 0x165667b1u; }
 
 // The terms shading reads, without the strings and textures: per-hit materials copy only these.
 inline void copyShadingTerms(const Material& from, Material& to) {
@@ -249,19 +278,28 @@ constexpr int kMaxShadowCrossings = 64;
 
 class TileRenderer {
  public:
-  TileRenderer(const Scene& scene, const detail::EmbreeScene& embree, const ChannelLayout& layout, Image& image,
-               std::atomic<size_t>& shadowRays, const TextureSampler* textures)
+  TileRenderer(const Scene& scene, const FrameState& state, int frame, const detail::EmbreeScene& embree,
+               const ChannelLayout& layout, Image& image, std::atomic<size_t>& shadowRays,
+               const TextureSampler* textures)
       : scene_(scene),
+        state_(state),
         embree_(embree),
         layout_(layout),
         attributes_(gatherAttributes(scene, layout)),
         image_(image),
-        camera_(scene.camera, scene.render.width, scene.render.height),
+        camera_(state.camera, scene.render.width, scene.render.height),
         grid_(uint32_t(scene.render.spp)),
         lightGrid_(uint32_t(scene.render.lightSamples)),
         shadowRays_(shadowRays),
         textures_(textures) {
-    for (const Material& m : scene.materials) anyTransmits_ = anyTransmits_ || m.transmits();
+    for (const Material& m : state.materials) anyTransmits_ = anyTransmits_ || m.transmits();
+    // Each frame its own noise (frame 0 keeps the scene's seed), the same however it is reached.
+    seed_ = scene.render.seed + uint64_t(frame) * 0x9e3779b97f4a7c15ull;
+    const RenderSettings& rs = scene.render;
+    motionBlur_ = rs.motionBlur() && scene.animated();
+    cameraMoves_ = motionBlur_ && scene.cameraMotion.animated();
+    shutterOpenSeconds_ = frameTime(rs, frame) + double(rs.shutterOpen) / rs.fps;
+    shutterSeconds_ = double(rs.shutterClose - rs.shutterOpen) / rs.fps;
   }
 
   void renderTile(int x0, int y0, int x1, int y1) const {
@@ -274,37 +312,49 @@ class TileRenderer {
  private:
   void renderPixel(int x, int y, size_t& shadowRays) const {
     const RenderSettings& rs = scene_.render;
-    const uint32_t pattern = detail::pixelPatternKey(rs.seed, uint32_t(x), uint32_t(y));
+    const uint32_t pattern = detail::pixelPatternKey(seed_, uint32_t(x), uint32_t(y));
     Vec3f colour(0.0f), normalSum(0.0f), albedoSum(0.0f);
     float coverage = 0.0f;
     float nearestDepth = std::numeric_limits<float>::infinity();
     float objectId = 0.0f, objectIdDistance = std::numeric_limits<float>::infinity();
     Material falseColour;  // a false-colour material's Phong terms at the current hit
     float attributeSums[64] = {};  // the attribute AOVs' channels (aovChannelCount() checks the bound)
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    TraceContext context;
+    rtcInitIntersectContext(&context.rtc);
 
     for (uint32_t s = 0; s < grid_.count; ++s) {
       const Vec2f u = detail::cmjSample(s, grid_, pattern);
       const float dx = detail::filterOffset(rs.filter, u.x), dy = detail::filterOffset(rs.filter, u.y);
+      // Under motion blur, the sample's moment in the shutter: stratified over the pixel's samples
+      // (one axis of a third pattern), shared by every ray the sample spawns.
+      const PerspectiveCamera* camera = &camera_;
+      std::optional<PerspectiveCamera> movingCamera;
+      if (motionBlur_) {
+        context.time = detail::cmjSample(s, grid_, timePattern(pattern)).x;
+        if (cameraMoves_) {
+          movingCamera.emplace(cameraAt(scene_, shutterOpenSeconds_ + double(context.time) * shutterSeconds_),
+                               rs.width, rs.height);
+          camera = &*movingCamera;
+        }
+      }
       Vec3f origin, direction;
-      if (camera_.thinLens()) {
+      if (camera->thinLens()) {
         // The lens point from a second stratified pattern of the same pixel, decorrelated from the
         // film positions by its own key, so both the film and the lens samples are stratified.
         const Vec2f lens = detail::cmjSample(s, grid_, lensPattern(pattern));
-        camera_.generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, lens.x, lens.y, origin, direction);
+        camera->generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, lens.x, lens.y, origin, direction);
       } else {
-        camera_.generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, origin, direction);
+        camera->generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, origin, direction);
       }
 
-      RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity());
-      rtcIntersect1(embree_.handle(), &context, &rh);
+      RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity(), context.time);
+      rtcIntersect1(embree_.handle(), &context.rtc, &rh);
 
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         colour += scene_.background;
         continue;
       }
-      SurfaceHit hit = surfaceAt(embree_, rh, origin, direction);
+      SurfaceHit hit = surfaceAt(embree_, rh, origin, direction, context.time);
       const ObjectAttributes& attributes = attributes_[size_t(hit.objectIndex)];
       const Material* material = &materialAt(hit, falseColour);
       const uint32_t sampleKey = uint32_t(detail::mixBits((uint64_t(pattern) << 32) | s));
@@ -316,10 +366,18 @@ class TileRenderer {
         const VertexAttribute* a = attributes.aovs[i];
         if (!a || !hit.triangle) continue;
         const auto& channel = layout_.attributes[i];
-        for (int c = 0; c < channel.components; ++c)
-          attributeSums[channel.offset - 4 + c] += interpolate(*a, hit.triangle, hit.u, hit.v, c);
+        float* sums = &attributeSums[channel.offset - 4];
+        if (channel.components == 3 && hit.worldFromObject) {
+          // A moving object's vectors are stored in its own space.
+          const Vec3f v = hit.worldFromObject->applyToVector(Vec3f(interpolate(*a, hit.triangle, hit.u, hit.v, 0),
+                                                                   interpolate(*a, hit.triangle, hit.u, hit.v, 1),
+                                                                   interpolate(*a, hit.triangle, hit.u, hit.v, 2)));
+          sums[0] += v.x, sums[1] += v.y, sums[2] += v.z;
+          continue;
+        }
+        for (int c = 0; c < channel.components; ++c) sums[c] += interpolate(*a, hit.triangle, hit.u, hit.v, c);
       }
-      nearestDepth = std::fmin(nearestDepth, camera_.depth(hit.position));
+      nearestDepth = std::fmin(nearestDepth, camera->depth(hit.position));
       const float centreDistance = dx * dx + dy * dy;
       if (centreDistance < objectIdDistance) {
         objectIdDistance = centreDistance;
@@ -354,7 +412,7 @@ class TileRenderer {
   // `scratch`.
   // A normal or bump texture bends hit.shadingNormal.
   const Material& materialAt(SurfaceHit& hit, Material& scratch) const {
-    const Material& material = scene_.materials[size_t(hit.material)];
+    const Material& material = state_.materials[size_t(hit.material)];
     const VertexAttribute* shown = attributes_[size_t(hit.objectIndex)].visualized[size_t(hit.material)];
     if (!shown && !material.textured()) return material;
     if (!shown) return texturedAt(hit, material, scratch);
@@ -465,7 +523,7 @@ class TileRenderer {
   // depth < max_depth the reflected, refracted and passed-through rays (Whitted 1980).
   // `sampleKey` identifies the camera sample and the ray's place in its tree, for the light samples.
   Vec3f shadeSurface(const SurfaceHit& hit, const Material& material, const Vec3f& direction, int depth,
-                     uint32_t sampleKey, RTCIntersectContext& context, size_t& shadowRays) const {
+                     uint32_t sampleKey, TraceContext& context, size_t& shadowRays) const {
     Vec3f radiance = shadePhong(hit, material, -direction, sampleKey, context, shadowRays);
     if (depth >= scene_.render.maxDepth || !material.secondaryRays()) return radiance;
     const Vec3f& n = hit.shadingNormal;  // facing the incoming ray
@@ -489,10 +547,10 @@ class TileRenderer {
     radiance = radiance * opacity;
     Material scratch;
     auto trace = [&](const Vec3f& origin, const Vec3f& d, uint32_t branch) -> Vec3f {
-      RTCRayHit rh = makeRay(origin, d, std::numeric_limits<float>::infinity());
-      rtcIntersect1(embree_.handle(), &context, &rh);
+      RTCRayHit rh = makeRay(origin, d, std::numeric_limits<float>::infinity(), context.time);
+      rtcIntersect1(embree_.handle(), &context.rtc, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return scene_.background;
-      SurfaceHit next = surfaceAt(embree_, rh, origin, d);
+      SurfaceHit next = surfaceAt(embree_, rh, origin, d, context.time);
       const uint32_t key = uint32_t(detail::mixBits((uint64_t(sampleKey) << 2) | branch));
       return shadeSurface(next, materialAt(next, scratch), d, depth + 1, key, context, shadowRays);
     };
@@ -508,7 +566,7 @@ class TileRenderer {
   }
 
   Vec3f shadePhong(const SurfaceHit& hit, const Material& material, const Vec3f& toViewer, uint32_t sampleKey,
-                   RTCIntersectContext& context, size_t& shadowRays) const {
+                   TraceContext& context, size_t& shadowRays) const {
     Vec3f radiance = phongEmissionAmbient(material, scene_.ambient);
     const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal);
     auto lit = [&](const LightSample& ls) {
@@ -518,8 +576,8 @@ class TileRenderer {
       const float distance = std::isinf(ls.distance) ? ls.distance : ls.distance * (1.0f - 1e-5f);
       return direct * lightTransmittance(shadowOrigin, ls.toLight, distance, context, shadowRays);
     };
-    for (size_t l = 0; l < scene_.lights.size(); ++l) {
-      const Light& light = scene_.lights[l];
+    for (size_t l = 0; l < state_.lights.size(); ++l) {
+      const Light& light = state_.lights[l];
       if (!light.isArea()) {
         radiance += lit(sampleLight(light, hit.position));
         continue;
@@ -539,22 +597,22 @@ class TileRenderer {
   // The fraction of light that reaches `origin` from `distance` along the unit `direction`: 0 or 1
   // past opaque surfaces; through transmitting ones, the product over the surfaces crossed of
   // (1 − opacity) + opacity·transparency — attenuated, not refracted (Whitted's shadow rays).
-  Vec3f lightTransmittance(Vec3f origin, const Vec3f& direction, float distance, RTCIntersectContext& context,
+  Vec3f lightTransmittance(Vec3f origin, const Vec3f& direction, float distance, TraceContext& context,
                            size_t& shadowRays) const {
     if (!anyTransmits_) {
-      RTCRay shadow = makeRay(origin, direction, distance).ray;
-      rtcOccluded1(embree_.handle(), &context, &shadow);
+      RTCRay shadow = makeRay(origin, direction, distance, context.time).ray;
+      rtcOccluded1(embree_.handle(), &context.rtc, &shadow);
       ++shadowRays;
       return Vec3f(shadow.tfar >= 0.0f ? 1.0f : 0.0f);  // Embree sets tfar to -inf when occluded
     }
     Vec3f transmittance(1.0f);
     for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
-      RTCRayHit rh = makeRay(origin, direction, distance);
-      rtcIntersect1(embree_.handle(), &context, &rh);
+      RTCRayHit rh = makeRay(origin, direction, distance, context.time);
+      rtcIntersect1(embree_.handle(), &context.rtc, &rh);
       ++shadowRays;
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return transmittance;
-      const SurfaceHit hit = surfaceAt(embree_, rh, origin, direction);
-      const Material& m = scene_.materials[size_t(hit.material)];
+      const SurfaceHit hit = surfaceAt(embree_, rh, origin, direction, context.time);
+      const Material& m = state_.materials[size_t(hit.material)];
       if (!m.transmits()) return Vec3f(0.0f);
       transmittance = transmittance * (Vec3f(1.0f - m.opacity) + m.opacity * m.transparency);
       if (!(transmittance.x > 0 || transmittance.y > 0 || transmittance.z > 0)) return Vec3f(0.0f);
@@ -566,6 +624,7 @@ class TileRenderer {
   }
 
   const Scene& scene_;
+  const FrameState& state_;  // the camera, lights and materials at the frame's time
   const detail::EmbreeScene& embree_;
   const ChannelLayout& layout_;
   std::vector<ObjectAttributes> attributes_;
@@ -576,21 +635,60 @@ class TileRenderer {
   std::atomic<size_t>& shadowRays_;
   const TextureSampler* textures_;
   bool anyTransmits_ = false;  // some material lets shadow rays through
+  uint64_t seed_ = 0;
+  bool motionBlur_ = false, cameraMoves_ = false;
+  double shutterOpenSeconds_ = 0, shutterSeconds_ = 0;
 };
+
+// The transforms per moving object at the time steps of a frame's shutter (its opening moment
+// alone without motion blur); empty for still objects.
+std::vector<std::vector<Transform>> placementsAt(const Scene& scene, double openSeconds, double shutterSeconds,
+                                                  int timeSteps) {
+  std::vector<std::vector<Transform>> steps(scene.objects.size());
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& object = scene.objects[i];
+    if (!object.moves()) continue;
+    for (int k = 0; k < timeSteps; ++k) {
+      const double f = timeSteps > 1 ? double(k) / double(timeSteps - 1) : 0.0;
+      steps[i].push_back(object.placement.at(openSeconds + f * shutterSeconds));
+    }
+  }
+  return steps;
+}
+
+// Under motion blur, moving objects' transforms are sampled at this many moments of the shutter
+// and interpolated linearly between them: enough to curve a streak along a turning motion.
+constexpr int kMotionTimeSteps = 9;
 
 }  // namespace
 
-Image render(const Scene& scene, const RenderOptions& options) {
+struct Renderer::Impl {
+  const Scene& scene;
+  RenderOptions options;
+  int threads;
+  tbb::task_arena arena;
+  std::unique_ptr<detail::EmbreeScene> embree;
+  ChannelLayout layout;
+  std::vector<std::string> channelNames;
+  int timeSteps = 1;
+  double buildSeconds = 0;
+
+  Impl(const Scene& s, const RenderOptions& o)
+      : scene(s),
+        options(o),
+        threads(o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency()),
+        arena(threads) {}
+};
+
+Renderer::Renderer(const Scene& scene, const RenderOptions& options) : impl_(std::make_unique<Impl>(scene, options)) {
   const RenderSettings& rs = scene.render;
   if (!scene.textures.empty() && !options.textures)
     throw RuntimeError("the scene has textures but the render was given no texture sampler");
-  Image image;
-  image.width = rs.width;
-  image.height = rs.height;
-  image.channelNames = {"R", "G", "B", "A"};
-  ChannelLayout layout;
+  Impl& r = *impl_;
+  r.channelNames = {"R", "G", "B", "A"};
+  ChannelLayout& layout = r.layout;
   for (const std::string& aov : rs.aovs) {
-    const int first = int(image.channelNames.size());
+    const int first = int(r.channelNames.size());
     if (aov == "Z") layout.z = first;
     else if (aov == "N") layout.normal = first;
     else if (aov == "albedo") layout.albedo = first;
@@ -599,22 +697,42 @@ Image render(const Scene& scene, const RenderOptions& options) {
     if (channels.empty()) throw RuntimeError("unknown AOV \"" + aov + "\": neither built in nor a mesh attribute");
     if (layout.z != first && layout.normal != first && layout.albedo != first && layout.objectId != first)
       layout.attributes.push_back({aov, first, int(channels.size())});
-    for (const std::string& c : channels) image.channelNames.push_back(c);
+    for (const std::string& c : channels) r.channelNames.push_back(c);
   }
-  layout.count = int(image.channelNames.size());
+  layout.count = int(r.channelNames.size());
   // The per-pixel accumulator of attribute channels is a fixed array.
   if (layout.count - 4 > 64) throw RuntimeError("too many AOV channels (" + std::to_string(layout.count - 4) + "); at most 64");
+  r.timeSteps = rs.motionBlur() && scene.animated() ? kMotionTimeSteps : 1;
+  using Clock = std::chrono::steady_clock;
+  r.arena.execute([&] {
+    const auto start = Clock::now();
+    r.embree = std::make_unique<detail::EmbreeScene>(scene, r.threads, r.timeSteps);
+    r.buildSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+  });
+}
+
+Renderer::~Renderer() = default;
+
+Image Renderer::renderFrame(int frame) {
+  Impl& r = *impl_;
+  const Scene& scene = r.scene;
+  const RenderSettings& rs = scene.render;
+  Image image;
+  image.width = rs.width;
+  image.height = rs.height;
+  image.channelNames = r.channelNames;
   image.pixels.assign(size_t(rs.width) * size_t(rs.height) * image.channelCount(), 0.0f);
 
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
+  const double openSeconds = frameTime(rs, frame) + double(rs.shutterOpen) / rs.fps;
+  const double shutterSeconds = double(rs.shutterClose - rs.shutterOpen) / rs.fps;
+  const FrameState state = frameState(scene, openSeconds);
   using Clock = std::chrono::steady_clock;
   std::atomic<size_t> shadowRays{0};
-  arena.execute([&] {
-    const auto buildStart = Clock::now();
-    const detail::EmbreeScene embree(scene, threads);
+  r.arena.execute([&] {
+    const auto updateStart = Clock::now();
+    r.embree->place(placementsAt(scene, openSeconds, shutterSeconds, r.timeSteps));
     const auto traceStart = Clock::now();
-    const TileRenderer tiles(scene, embree, layout, image, shadowRays, options.textures);
+    const TileRenderer tiles(scene, state, frame, *r.embree, r.layout, image, shadowRays, r.options.textures);
     const int tilesX = (rs.width + kTileSize - 1) / kTileSize;
     const int tilesY = (rs.height + kTileSize - 1) / kTileSize;
     const size_t tileCount = size_t(tilesX) * size_t(tilesY);
@@ -626,20 +744,25 @@ Image render(const Scene& scene, const RenderOptions& options) {
         tiles.renderTile(tx * kTileSize, ty * kTileSize, std::min(rs.width, (tx + 1) * kTileSize),
                          std::min(rs.height, (ty + 1) * kTileSize));
         const size_t finished = ++done;
-        if (options.progress) {
+        if (r.options.progress) {
           std::lock_guard<std::mutex> lock(progressMutex);
-          options.progress(finished, tileCount);
+          r.options.progress(finished, tileCount);
         }
       }
     });
-    if (options.stats) {
-      options.stats->buildSeconds = std::chrono::duration<double>(traceStart - buildStart).count();
-      options.stats->traceSeconds = std::chrono::duration<double>(Clock::now() - traceStart).count();
-      options.stats->cameraRays = size_t(rs.width) * size_t(rs.height) * size_t(rs.spp);
-      options.stats->shadowRays = shadowRays.load();
+    if (r.options.stats) {
+      r.options.stats->buildSeconds = r.buildSeconds;
+      r.options.stats->updateSeconds = std::chrono::duration<double>(traceStart - updateStart).count();
+      r.options.stats->traceSeconds = std::chrono::duration<double>(Clock::now() - traceStart).count();
+      r.options.stats->cameraRays = size_t(rs.width) * size_t(rs.height) * size_t(rs.spp);
+      r.options.stats->shadowRays = shadowRays.load();
     }
   });
   return image;
+}
+
+Image render(const Scene& scene, const RenderOptions& options) {
+  return Renderer(scene, options).renderFrame(scene.render.frames.start);
 }
 
 }  // namespace geri

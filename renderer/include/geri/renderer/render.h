@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,8 @@ namespace geri {
 
 // What a render cost, for the command line's summary and for benchmarks.
 struct RenderStats {
-  double buildSeconds = 0;  // acceleration structure
+  double buildSeconds = 0;   // the meshes' acceleration structures, built once per Renderer
+  double updateSeconds = 0;  // this frame: moving the instances and rebuilding the top level
   double traceSeconds = 0;  // all pixels
   size_t cameraRays = 0;
   size_t shadowRays = 0;
@@ -36,10 +38,28 @@ struct RenderOptions {
 // pixel's samples like N (0 where a sample misses or hits an object without the attribute).
 std::vector<std::string> aovChannels(const Scene& scene, const std::string& aov);
 
-// Renders `scene` with its own render settings. The image has channels R G B A followed by the
-// channels of each requested AOV. The result depends only on the scene (its seed included), not
-// on the thread count. Throws RuntimeError if Embree fails or the scene has textures and
-// options.textures is not set.
+// Renders the frames of a scene with its own render settings. Each mesh's acceleration structure
+// is built once, in the constructor; a frame moves the moving objects' instances (per time step
+// of the shutter under motion blur) and rebuilds only the top level. An image has channels
+// R G B A followed by the channels of each requested AOV. Frame k depends only on the scene and
+// k (the seed varies with k), not on the thread count nor on which frames came before, so a
+// sequence can be split by frame range. Throws RuntimeError if Embree fails or the scene has
+// textures and options.textures is not set. `scene` must outlive the renderer.
+class Renderer {
+ public:
+  explicit Renderer(const Scene& scene, const RenderOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  Image renderFrame(int frame);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One frame, render.frames.start (the still image of a scene without animation).
 Image render(const Scene& scene, const RenderOptions& options = {});
 
 }  // namespace geri
