@@ -15,6 +15,7 @@ class ProgressReporter {
   static Style styleFor(bool quiet);  // Bar when stderr is a terminal
 
   void update(size_t done, size_t total);  // not thread-safe: callers serialise
+  void setLabel(std::string label) { label_ = std::move(label); }
   void finish();
 
  private:

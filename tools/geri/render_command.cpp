@@ -5,10 +5,12 @@
 #include "geri/imageio/image_io.h"
 #include "geri/imageio/textures.h"
 #include "geri/renderer/render.h"
+#include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -25,6 +27,9 @@ struct RenderArguments {
   std::optional<uint64_t> seed;
   std::string resolution;
   std::string pixelType;
+  std::optional<int> frame, frameStep;
+  std::string frames;
+  bool resume = false;
   bool quiet = false;
 };
 
@@ -47,6 +52,31 @@ void applyOverrides(const RenderArguments& args, Scene& scene) {
   }
   if (args.pixelType == "half") r.pixelType = ExrPixelType::Half;
   if (args.pixelType == "float") r.pixelType = ExrPixelType::Float;
+  if (args.frame) r.frames.start = r.frames.end = *args.frame;
+  if (!args.frames.empty()) {
+    std::smatch m;
+    if (!std::regex_match(args.frames, m, std::regex("([0-9]{1,7})(?:-([0-9]{1,7}))?")))
+      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" is not a frame range FIRST-LAST (e.g. 10-20) or a frame");
+    r.frames.start = std::stoi(m[1]);
+    r.frames.end = m[2].matched ? std::stoi(m[2]) : r.frames.start;
+    if (r.frames.end < r.frames.start)
+      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" ends before it starts; expected FIRST ≤ LAST");
+  }
+  if (args.frameStep) r.frames.step = *args.frameStep;
+}
+
+// Several frames need a frame-number pattern in each file name, or they would overwrite each other.
+void checkFramePatterns(const Scene& scene) {
+  const RenderSettings& r = scene.render;
+  if (r.frames.count() <= 1) return;
+  auto check = [&](const std::string& path, const char* what) {
+    if (!path.empty() && !hasFramePattern(path))
+      throw InputError({scene.file, 0, 0, what}, "\"" + path + "\" has no frame-number pattern, but " +
+                                                     std::to_string(r.frames.count()) +
+                                                     " frames are to be rendered; put #### (or %04d) in the file name");
+  };
+  check(r.output, "render.output");
+  check(r.preview, "render.preview");
 }
 
 int runRender(const RenderArguments& args) {
@@ -54,6 +84,7 @@ int runRender(const RenderArguments& args) {
   const auto start = Clock::now();
   Scene scene = loadScene(args.scene);
   applyOverrides(args, scene);
+  checkFramePatterns(scene);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "geri: warning: %s\n", w.c_str());
   if (!args.quiet)
     for (const Scene::GeometryStage& g : scene.geometryStages)
@@ -73,38 +104,64 @@ int runRender(const RenderArguments& args) {
   std::unique_ptr<ImageTextures> textures;
   if (!scene.textures.empty()) textures = std::make_unique<ImageTextures>(scene);
 
+  // The frames to render: all of the range, or with --resume those without a finished file
+  // (files are written under a temporary name and renamed, so one that exists is complete).
+  const FrameRange& range = scene.render.frames;
+  std::vector<int> frames;
+  size_t skipped = 0;
+  for (int k = range.start; k <= range.end; k += range.step) {
+    const bool done = args.resume && std::filesystem::exists(framePath(scene.render.output, k)) &&
+                      (scene.render.preview.empty() || std::filesystem::exists(framePath(scene.render.preview, k)));
+    if (done) ++skipped;
+    else frames.push_back(k);
+  }
+  if (skipped && !args.quiet)
+    std::fprintf(stderr, "geri: --resume: %zu of %d frames are already rendered\n", skipped, range.count());
+
   ProgressReporter progress("render", ProgressReporter::styleFor(args.quiet));
   RenderOptions options;
   options.textures = textures.get();
   if (args.threads) options.threads = *args.threads;
-  options.progress = [&](size_t done, size_t total) { progress.update(done, total); };
-  const Image image = render(scene, options);
-  progress.finish();
-
-  // Each file is written whole or not at all; and if a later one fails, the ones this run
-  // already wrote go too, so that a failed render leaves no partial set of outputs.
-  std::vector<std::string> written;
-  try {
-    writeExr(image, scene.render.output, scene.render.pixelType);
-    written.push_back(scene.render.output);
-    if (!scene.render.preview.empty()) {
-      writePreview(image, scene.render.preview);
-      written.push_back(scene.render.preview);
+  size_t framesDone = 0;
+  options.progress = [&](size_t done, size_t total) {
+    progress.update(framesDone * total + done, frames.size() * total);
+  };
+  std::unique_ptr<Renderer> renderer;
+  if (!frames.empty()) renderer = std::make_unique<Renderer>(scene, options);
+  for (const int frame : frames) {
+    if (frames.size() > 1 || range.count() > 1)
+      progress.setLabel("render frame " + std::to_string(frame) + " (" + std::to_string(framesDone + 1) + " of " +
+                        std::to_string(frames.size()) + ")");
+    const auto frameStart = Clock::now();
+    const Image image = renderer->renderFrame(frame);
+    const std::string output = framePath(scene.render.output, frame);
+    const std::string preview = scene.render.preview.empty() ? "" : framePath(scene.render.preview, frame);
+    // Each file is written whole or not at all; and if the frame's preview fails, its EXR goes too,
+    // so that a frame is either complete or absent.
+    try {
+      writeExr(image, output, scene.render.pixelType);
+      if (!preview.empty()) writePreview(image, preview);
+    } catch (...) {
+      std::remove(output.c_str());
+      throw;
     }
-    for (const auto& [path, legend] : legends) {
-      writeDisplayImage(legend, path);
-      written.push_back(path);
+    ++framesDone;
+    if (!args.quiet) {
+      progress.finish();
+      const double seconds = std::chrono::duration<double>(Clock::now() - frameStart).count();
+      std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", output.c_str(), image.width, image.height,
+                   scene.render.spp, formatDuration(seconds).c_str());
+      if (!preview.empty()) std::fprintf(stderr, "geri: wrote %s\n", preview.c_str());
     }
-  } catch (...) {
-    for (const std::string& path : written) std::remove(path.c_str());
-    throw;
   }
-  if (!args.quiet) {
+  progress.finish();
+  for (const auto& [path, legend] : legends) {
+    writeDisplayImage(legend, path);
+    if (!args.quiet) std::fprintf(stderr, "geri: wrote %s\n", path.c_str());
+  }
+  if (!args.quiet && frames.size() > 1) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", scene.render.output.c_str(), image.width,
-                 image.height, scene.render.spp, formatDuration(seconds).c_str());
-    if (!scene.render.preview.empty()) std::fprintf(stderr, "geri: wrote %s\n", scene.render.preview.c_str());
-    for (const auto& legend : legends) std::fprintf(stderr, "geri: wrote %s\n", legend.first.c_str());
+    std::fprintf(stderr, "geri: %zu frames in %s\n", frames.size(), formatDuration(seconds).c_str());
   }
   return 0;
 }
@@ -123,6 +180,10 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Sampling seed");
   cmd->add_option("--pixel-type", args->pixelType, "EXR pixel type for colour channels")
       ->check(CLI::IsMember({"half", "float"}));
+  cmd->add_option("--frame", args->frame, "Render this frame only")->check(CLI::Range(0, 9999999));
+  cmd->add_option("--frames", args->frames, "Render the frames FIRST-LAST (inclusive)")->excludes("--frame");
+  cmd->add_option("--frame-step", args->frameStep, "Render every Nth frame of the range")->check(CLI::Range(1, 9999999));
+  cmd->add_flag("--resume", args->resume, "Skip frames whose output already exists");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or summary output");
   return [args] { return runRender(*args); };
 }
