@@ -144,8 +144,12 @@ TEST_SUITE("animation") {
       REQUIRE(m.positions.size() == 201);
       CHECK(m.positions.front() == p.from);
       CHECK(m.positions.back() == p.to);
-      CHECK(m.positions[1] == p.from);  // at rest
       const double h = 2.0 / 200;
+      // At rest: the speed out of the start and into the end is O(h) (the smoothstep's, 3·|Δ|·h/T²).
+      for (int a = 0; a < 3; ++a) {
+        CHECK(std::fabs(m.positions[1][a] - m.positions[0][a]) / h < 0.02);
+        CHECK(std::fabs(m.positions[200][a] - m.positions[199][a]) / h < 0.02);
+      }
       double worstPath = 0, worstLine = 0;
       for (size_t k = 1; k + 1 < m.positions.size(); ++k) {
         // m·x'' − f − m·g = 0 at every interior time.
@@ -160,20 +164,27 @@ TEST_SUITE("animation") {
           worstPath = std::max(worstPath, std::fabs(m.positions[k][a] - (p.from[a] + (p.to[a] - p.from[a]) * shape)));
         worstLine = std::max(worstLine, std::fabs(m.positions[k][0] / 2 - m.positions[k][1]));  // on the segment
       }
-      CHECK(worstPath < 2e-2);
+      CHECK(worstPath < 1e-3);  // second order in h
       CHECK(worstLine < 1e-9);
       // Least fuel: nudging an interior point costs more.
+      // Least fuel: nudging an interior point costs more (the ends' rows, x_{-1} = x_1 mirrored,
+      // are not touched by the nudge and count as in the solver, by the trapezoid rule).
+      auto fuelOf = [&](const SpacetimeMotion& motion) {
+        double fuel = 0;
+        const size_t n = motion.positions.size() - 1;
+        for (size_t k = 0; k <= n; ++k)
+          for (int a = 0; a < 3; ++a) {
+            const double before = motion.positions[k == 0 ? 1 : k - 1][a], after = motion.positions[k == n ? n - 1 : k + 1][a];
+            const double acc = (after - 2 * motion.positions[k][a] + before) / (h * h);
+            const double f = p.mass * (acc - p.gravity[size_t(a)]);
+            fuel += f * f * h * (k == 0 || k == n ? 0.5 : 1.0);
+          }
+        return fuel;
+      };
+      CHECK(fuelOf(m) == doctest::Approx(m.fuel).epsilon(1e-9));
       SpacetimeMotion nudged = m;
       nudged.positions[100][1] += 1e-3;
-      double fuel = 0;
-      for (size_t k = 1; k + 1 < nudged.positions.size(); ++k)
-        for (int a = 0; a < 3; ++a) {
-          const double acc =
-              (nudged.positions[k + 1][a] - 2 * nudged.positions[k][a] + nudged.positions[k - 1][a]) / (h * h);
-          const double f = p.mass * (acc - p.gravity[size_t(a)]);
-          fuel += f * f * h;
-        }
-      CHECK(fuel > m.fuel);
+      CHECK(fuelOf(nudged) > m.fuel);
     }
     SpacetimeProblem bad = p;
     bad.t1 = 0;

@@ -21,8 +21,8 @@ struct SpacetimeProblem {
 struct SpacetimeMotion {
   std::vector<double> times;                    // steps + 1
   std::vector<std::array<double, 3>> positions;  // steps + 1, from … to
-  std::vector<std::array<double, 3>> forces;     // steps + 1; defined at 1 .. steps − 1, 0 at the ends
-  double fuel = 0;                               // Σ |f|²·h
+  std::vector<std::array<double, 3>> forces;     // steps + 1 (at the ends from the rest conditions)
+  double fuel = 0;                               // ∫|f|² dt by the trapezoid rule
 };
 
 // Throws InputError (element "animation") for t1 ≤ t0, mass ≤ 0 or steps out of range.
