@@ -92,3 +92,12 @@ geri_cli_mesh_bad(curvature-to-obj "bunny.obj: per-vertex attributes \\(mean_cur
 geri_cli_mesh_bad(curvature-rings "rings: value 3 is out of range; expected 1 to 2"
                   curvature ${MESHES}/bunny.off ${CLI_OUT}/never.ply --rings 3)
 geri_cli_bad(unwritable-legend ${BAD}/unwritable-legend.json "legend.png")
+
+# Animation sequences: bit-identical frames however the range is split, and --resume.
+add_test(NAME cli.sequence COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sequence.sh $<TARGET_FILE:geri>
+                                   ${CMAKE_SOURCE_DIR}/scenes/turntable.json ${CLI_OUT}/sequence)
+set_tests_properties(cli.sequence PROPERTIES LABELS cli)
+geri_cli_bad(frames-without-pattern ${CMAKE_SOURCE_DIR}/scenes/turntable.json
+  "bad-frames-without-pattern.exr\" has no frame-number pattern, but 3 frames are to be rendered; put #### \\(or %04d\\) in the file name"
+  --frames 1-3)
+geri_cli_bad(bad-frame-range ${CMAKE_SOURCE_DIR}/scenes/turntable.json "--frames: .9-3. ends before it starts" --frames 9-3)
