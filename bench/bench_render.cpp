@@ -4,6 +4,14 @@
 // thread count; only trace time is compared (both build the same Embree BVH, timed apart).
 //
 //   build/bin/bench_render [--threads N] [--repeats K] [--triangles T]
+//
+// With --turntable: the same torus spinning through a 48-frame sequence (24 fps, 480x270, 1 spp;
+// with --shutter, motion-blurred over half a frame). One Renderer for the whole sequence builds the
+// mesh BVH once and per frame only moves the instance and rebuilds the top level; it is compared
+// with a fresh Renderer per frame (a BVH build per frame) and with one bare Embree build of the
+// mesh, in the same run.
+//
+//   build/bin/bench_render --turntable [--threads N] [--triangles T] [--shutter]
 #include "geri/geometry/mesh_ops.h"
 #include "geri/renderer/camera.h"
 #include "geri/renderer/ray_offset.h"
@@ -164,20 +172,104 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The bench torus turning once about y every 2 s, 48 frames at 24 fps.
+Scene turntableScene(int triangles, bool shutter) {
+  Scene s = benchScene(triangles);
+  s.render.width = 480;
+  s.render.height = 270;
+  s.render.frames = {0, 47, 1};
+  s.render.fps = 24;
+  if (shutter) s.render.shutterClose = 0.5f;
+  TransformLayer spin;
+  spin.rotate.kind = RotationCurve::Kind::Keys;
+  spin.rotate.extrapolation = Extrapolation::Cycle;
+  for (int k = 0; k <= 4; ++k) {
+    spin.rotate.times.push_back(0.5 * k);
+    spin.rotate.keys.push_back(Quaternion::fromAxisAngle(Vec3f(0, 1, 0), k * M_PI / 2));
+  }
+  s.objects[0].placement.layers = {spin};
+  return s;
+}
+
+int turntable(int threads, int triangles, bool shutter) {
+  const Scene scene = turntableScene(triangles, shutter);
+  const int frames = scene.render.frames.count();
+  std::printf("turntable: %zu triangles, %d frames at %dx%d, 1 spp, %d threads%s\n",
+              scene.objects[0].mesh.triangleCount(), frames, scene.render.width, scene.render.height, threads,
+              shutter ? ", motion blur over half a frame (9 time steps)" : "");
+  RenderOptions options;
+  options.threads = threads;
+  RenderStats stats;
+  options.stats = &stats;
+
+  // One renderer for the sequence.
+  const auto sequenceStart = Clock::now();
+  double updates = 0, traces = 0, build = 0;
+  std::vector<double> perFrameUpdate;
+  {
+    Renderer renderer(scene, options);
+    for (int k = 0; k < frames; ++k) {
+      renderer.renderFrame(k);
+      build = stats.buildSeconds;
+      updates += stats.updateSeconds;
+      traces += stats.traceSeconds;
+      perFrameUpdate.push_back(stats.updateSeconds);
+    }
+  }
+  const double sequenceSeconds = std::chrono::duration<double>(Clock::now() - sequenceStart).count();
+
+  // A fresh renderer per frame, as a renderer without instancing would work.
+  const auto freshStart = Clock::now();
+  double freshBuilds = 0;
+  for (int k = 0; k < frames; ++k) {
+    Renderer renderer(scene, options);
+    renderer.renderFrame(k);
+    freshBuilds += stats.buildSeconds + stats.updateSeconds;
+  }
+  const double freshSeconds = std::chrono::duration<double>(Clock::now() - freshStart).count();
+
+  const BareResult bare = bareEmbree(scene, threads);
+  const double sequenceBvh = build + updates;
+  std::printf("bare Embree: one BVH build of the mesh %.3f s\n", bare.buildSeconds);
+  std::printf("sequence, one Renderer: mesh BVH %.3f s once + top-level updates %.3f s in all (median %.2f ms/frame)"
+              " = %.3f s of BVH work, %.2fx one bare build; trace %.2f s; total %.2f s\n",
+              build, updates, 1e3 * median(perFrameUpdate), sequenceBvh, sequenceBvh / bare.buildSeconds, traces,
+              sequenceSeconds);
+  std::printf("fresh Renderer per frame: %.3f s of BVH work, %.2fx one bare build; total %.2f s\n", freshBuilds,
+              freshBuilds / bare.buildSeconds, freshSeconds);
+  std::printf("BVH work, fresh per frame / one Renderer: %.1fx; whole sequence: %.2fx\n", freshBuilds / sequenceBvh,
+              freshSeconds / sequenceSeconds);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = 2, repeats = 5, triangles = 1000000;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool turntableMode = false, shutter = false;
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--threads") threads = std::atoi(argv[i + 1]);
-    else if (a == "--repeats") repeats = std::atoi(argv[i + 1]);
-    else if (a == "--triangles") triangles = std::atoi(argv[i + 1]);
+    if (a == "--turntable") {
+      turntableMode = true;
+      continue;
+    }
+    if (a == "--shutter") {
+      shutter = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_render: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    if (a == "--threads") threads = std::atoi(argv[++i]);
+    else if (a == "--repeats") repeats = std::atoi(argv[++i]);
+    else if (a == "--triangles") triangles = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_render [--threads N] [--repeats K] [--triangles T]\n");
+      std::fprintf(stderr, "usage: bench_render [--threads N] [--repeats K] [--triangles T] [--turntable [--shutter]]\n");
       return 2;
     }
   }
+  if (turntableMode) return turntable(threads, triangles, shutter);
   const Scene scene = benchScene(triangles);
   std::printf("scene: %zu triangles, %dx%d, 1 spp, 1 point light, %d threads, %d repeats (interleaved)\n",
               scene.objects[0].mesh.triangleCount(), scene.render.width, scene.render.height, threads, repeats);
