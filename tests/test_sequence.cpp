@@ -148,6 +148,26 @@ TEST_CASE("paths at constant speed, oriented by their frame or towards a target;
   }
 }
 
+TEST_CASE("a camera on a path looking along it; light direction and intensity tracks") {
+  const Scene scene = load(R"({
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0],
+               "animation": {"position": {"type": "path", "curve": "bezier", "t1": 4,
+                                          "points": [[0, 1, 5], [1, 1, 5], [2, 1, 5], [3, 1, 5]]},
+                             "look_at": {"type": "along_path"}}},
+    "lights": [{"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "intensity": [1, 1, 1],
+                "animation": {"direction": {"keys": [[0, [0, -1, 0]], [1, [1, -1, 0]]]},
+                              "intensity": {"interpolation": "step", "keys": [[0, [1, 1, 1]], [0.5, [5, 4, 3]]]}}}],
+    "objects": []})");
+  const FrameState s = frameState(scene, 1.0);
+  checkClose(s.camera.position, {0.75f, 1, 5}, 1e-4f);
+  checkClose(s.camera.lookAt - s.camera.position, {1, 0, 0}, 1e-4f);
+  checkClose(s.lights[0].direction, normalize(Vec3f(1, -1, 0)));  // unit, whatever the keys' length
+  checkClose(s.lights[0].intensity, {5, 4, 3});
+  checkClose(frameState(scene, 0.49).lights[0].intensity, {1, 1, 1});
+  CHECK(loadError(R"({"camera": {"animation": {"look_at": {"type": "along_path"}}}, "objects": []})")
+            .find("\"along_path\" needs a \"position\" of type \"path\"") != std::string::npos);
+}
+
 TEST_CASE("spacetime motion: ends at rest, straight without gravity, arcs with it") {
   const Scene scene = load(R"({"objects": [
     {"name": "a", "shape": {"type": "sphere"}, "material": "m",
