@@ -267,6 +267,18 @@ TEST_SUITE("gltf") {
           embedded.path);
   }
 
+  TEST_CASE("a .glb with its image in a buffer view") {
+    ScratchDir cache;
+    const CacheHome home(cache.root().string());
+    const Scene scene = loadInclude(fixture("binary.glb"));
+    const Material& blue = scene.materials[size_t(scene.objects[objectIndex(scene, "Panel/0")].material)];
+    REQUIRE(blue.kdTexture >= 0);
+    const std::string path = scene.textures[size_t(blue.kdTexture)].path;
+    CHECK(fs::path(path).parent_path() == cache.root() / "geri" / "gltf");
+    CHECK(readText(path).substr(1, 3) == "PNG");
+    checkNear(blue.kd, Vec3f(1.0f));  // the default base colour factor
+  }
+
   TEST_CASE("a sparse accessor's substitutions are applied") {
     const Scene scene = loadInclude(fixture("sparse.gltf"));
     const Object& object = scene.objects[objectIndex(scene, "Sparse/0")];

@@ -101,6 +101,18 @@ class Gltf:
             json.dump(self.doc, f, indent=1)
             f.write("\n")
 
+    def write_glb(self, path):
+        """The binary container: a 12-byte header, the JSON chunk, the BIN chunk (the buffer)."""
+        while len(self.data) % 4:
+            self.data.append(0)
+        self.doc["buffers"] = [{"byteLength": len(self.data)}]
+        text = json.dumps(self.doc).encode()
+        text += b" " * (-len(text) % 4)
+        chunks = (struct.pack("<II", len(text), 0x4E4F534A) + text +
+                  struct.pack("<II", len(self.data), 0x004E4942) + bytes(self.data))
+        with open(path, "wb") as f:
+            f.write(struct.pack("<4sII", b"glTF", 2, 12 + len(chunks)) + chunks)
+
 
 def png(width, height, rgb):
     """A truecolour PNG of one colour (rgb: 3 bytes), written by hand so no imaging library is needed."""
@@ -200,6 +212,19 @@ def textured():
     g.node(name="Shiny", mesh=b, translation=[2, 0, 0])
     g.node(mesh=plain, translation=[4, 0, 0])  # unnamed: node#2
     g.write(os.path.join(HERE, "textured.gltf"))
+
+
+def binary():
+    """A .glb whose base-colour image is a PNG in a buffer view."""
+    g = Gltf()
+    g.doc["images"] = [{"bufferView": g.view(png(2, 2, (0, 0, 255))), "mimeType": "image/png"}]
+    g.doc["textures"] = [{"source": 0}]
+    g.doc["materials"] = [{"name": "Blue", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
+                                                                   "metallicFactor": 0}}]
+    quad = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
+    g.triangle_mesh(quad, indices=[0, 1, 2, 0, 2, 3], uvs=[(0, 0), (1, 0), (1, 1), (0, 1)], material=0)
+    g.node(name="Panel", mesh=0)
+    g.write_glb(os.path.join(HERE, "binary.glb"))
 
 
 def ignored():
@@ -310,6 +335,7 @@ if __name__ == "__main__":
     animated()
     cameras_lights()
     textured()
+    binary()
     ignored()
     sparse()
     bad_index()
