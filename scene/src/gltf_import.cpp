@@ -46,6 +46,9 @@ constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 // hostile file should not make that quadratic without bound.
 constexpr size_t kMaxNodeDepth = 1024;
 
+// Elements an accessor without a bufferView (zeros plus sparse substitutions) may have.
+constexpr size_t kMaxZeroAccessorElements = size_t(1) << 24;
+
 // Extensions geri implements; any other one in extensionsRequired stops the import.
 const std::vector<std::string> kSupportedExtensions{"KHR_lights_punctual", "KHR_materials_emissive_strength"};
 
@@ -384,7 +387,7 @@ class GltfImporter {
 
   void checkIndex(int index, size_t size, const std::string& user, const std::string& what) const {
     if (index < 0 || size_t(index) >= size)
-      fail(user, what + " " + std::to_string(index) + " does not exist; the file has " + std::to_string(size));
+      fail(user, what + " " + std::to_string(index) + " does not exist; expected an index below " + std::to_string(size));
   }
 
   // ---- accessors ---------------------------------------------------------------------------
@@ -448,9 +451,6 @@ class GltfImporter {
     AccessorValues result;
     result.count = accessor.count;
     result.components = componentsOf(accessor.type);
-    if (accessor.count > (size_t(1) << 31))
-      fail(name, "count " + std::to_string(accessor.count) + " is too large" + usedAs);
-    result.values.assign(accessor.count * size_t(result.components), 0.0);
     if (accessor.count == 0) return result;
     const size_t component = componentBytes(accessor.componentType);
     const size_t elementBytes = component * size_t(result.components);
@@ -459,14 +459,23 @@ class GltfImporter {
       checkIndex(accessor.bufferView, model_.bufferViews.size(), name, "bufferView");
       const size_t viewStride = model_.bufferViews[size_t(accessor.bufferView)].byteStride;
       const size_t stride = viewStride != 0 ? viewStride : elementBytes;
+      // Checked before anything is allocated, so a count the buffer cannot back costs nothing.
       const unsigned char* data =
           viewBytes(accessor.bufferView, accessor.byteOffset, stride, elementBytes, accessor.count, name, usedAs);
+      result.values.assign(accessor.count * size_t(result.components), 0.0);
       for (size_t e = 0; e < accessor.count; ++e)
         for (int c = 0; c < result.components; ++c)
           result.values[e * size_t(result.components) + size_t(c)] =
               decodeComponent(data + e * stride + size_t(c) * component, accessor.componentType, accessor.normalized);
     } else if (!accessor.sparse.isSparse) {
       fail(name, "has neither a bufferView nor sparse values" + usedAs);
+    } else {
+      // All zeros but for the sparse values: nothing in the file bounds the count, so a limit does.
+      if (accessor.count > kMaxZeroAccessorElements)
+        fail(name, "count " + std::to_string(accessor.count) + " is more than the " +
+                       std::to_string(kMaxZeroAccessorElements) + " elements geri accepts without a bufferView" +
+                       usedAs);
+      result.values.assign(accessor.count * size_t(result.components), 0.0);
     }
     if (accessor.sparse.isSparse) applySparse(accessor, name, usedAs, result);
     for (double v : result.values)
