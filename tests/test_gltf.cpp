@@ -166,6 +166,20 @@ TEST_SUITE("gltf") {
     }
   }
 
+  TEST_CASE("a CUBICSPLINE rotation is a Hermite spline on the quaternion's components, normalised") {
+    const Scene scene = loadInclude(fixture("animated.gltf"));
+    // From q0 = 1 to q1 = cos 45° + k sin 45° with zero tangents: q(s) = h00·q0 + h01·q1, a turn
+    // about z by 2·atan2(h01 sin 45°, h00 + h01 cos 45°).
+    for (double t : {-1.0, 0.0, 0.25, 0.5, 0.8, 1.0, 2.0}) {
+      const double s = std::clamp(t, 0.0, 1.0), s2 = s * s, s3 = s2 * s;
+      const double h00 = 2 * s3 - 3 * s2 + 1, h01 = -2 * s3 + 3 * s2, c = std::sqrt(0.5);
+      const double angle = 2 * std::atan2(h01 * c, h00 + h01 * c);
+      INFO("t = " << t);
+      checkNear(placed(scene, "Twister/0", t, Vec3f(1, 0, 0)), aboutZ(Vec3f(1, 0, 0), angle));
+    }
+    checkNear(placed(scene, "Twister/0", 0.5, Vec3f(1, 0, 0)), aboutZ(Vec3f(1, 0, 0), kPi / 4));  // by symmetry
+  }
+
   TEST_CASE("a camera chosen by name or by index; a wrong one is refused with the choices") {
     const Scene byName = loadInclude(fixture("cameras_lights.gltf"), R"(, "camera": "Cam")");
     checkNear(byName.camera.position, Vec3f(0, 1, 5));

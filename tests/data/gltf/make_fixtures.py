@@ -142,7 +142,7 @@ def hierarchy():
 def animated():
     """Mover: LINEAR translation (keys at 0.5 and 1.5), LINEAR rotation (quarter turn about z over
     [0, 1]), STEP scale (1 then 2 at t = 1). Spline: CUBICSPLINE translation over [0, 2] under a
-    still scale of 2."""
+    still scale of 2. Twister: a CUBICSPLINE rotation."""
     g = Gltf()
     triangle = g.triangle_mesh(TRIANGLE, indices=[0, 1, 2])
     mover = g.node(name="Mover", mesh=triangle)
@@ -156,6 +156,11 @@ def animated():
     g.animate([(spline, "translation", "CUBICSPLINE", [0, 2],
                 [(0, 0, 0), (0, 0, 0), (1, 0, 0),
                  (0, 3, 0), (1, 1, 0), (0, 0, 0)])], name="spline")
+    # Twister: CUBICSPLINE rotation from identity to a quarter turn about z over [0, 1], zero tangents.
+    twister = g.node(name="Twister", mesh=triangle)
+    zero = (0, 0, 0, 0)
+    g.animate([(twister, "rotation", "CUBICSPLINE", [0, 1],
+                [zero, (0, 0, 0, 1), zero, zero, (0, 0, S45, S45), zero])], name="twist")
     g.write(os.path.join(HERE, "animated.gltf"))
 
 
