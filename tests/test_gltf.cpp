@@ -261,6 +261,7 @@ TEST_SUITE("gltf") {
     checkNear(metal.kd, Vec3f(0.0f));
     checkNear(metal.ks, Vec3f(0.9f, 0.6f, 0.3f));
     CHECK(metal.shininess == doctest::Approx(1));  // 2/1 − 2 = 0, clamped to 1
+    checkNear(metal.reflectivity, Vec3f(0.0f));    // fully rough: no mirror
     checkNear(metal.emission, Vec3f(1.0f));
     REQUIRE(metal.emissionTexture >= 0);
     const Texture& embedded = scene.textures[size_t(metal.emissionTexture)];
@@ -350,5 +351,10 @@ TEST_SUITE("gltf") {
     CHECK(scene.animated());
     CHECK(scene.cameraMotion.placement.has_value());
     CHECK(scene.warnings.empty());
+    // Gold: metallic 1, roughness 0.3: a mirror weighted base · m · (1 − r)²; the dielectrics none.
+    for (const Material& m : scene.materials) {
+      if (m.name.find("Gold") != std::string::npos) checkNear(m.reflectivity, Vec3f(1.0f, 0.77f, 0.34f) * 0.49f);
+      else checkNear(m.reflectivity, Vec3f(0.0f));
+    }
   }
 }

@@ -911,6 +911,9 @@ class GltfImporter {
     material.ks = Vec3f(0.04f) * (1.0f - metallic) + base * metallic;
     const double alpha = double(roughness) * roughness;
     material.shininess = alpha > 0 ? float(std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 10000.0)) : 10000.0f;
+    // Phong alone leaves a metal black but for its highlight: smooth metals also mirror their
+    // surroundings by a Whitted reflection, fading out as they roughen.
+    material.reflectivity = base * (metallic * (1.0f - roughness) * (1.0f - roughness));
     if (!source.emissiveFactor.empty()) {
       requireNumbers(source.emissiveFactor, 3, name, "emissiveFactor");
       material.emission = vec3(source.emissiveFactor) * emissiveStrength(source, name);
