@@ -126,6 +126,15 @@ int runRender(const RenderArguments& args) {
   options.progress = [&](size_t done, size_t total) {
     progress.update(framesDone * total + done, frames.size() * total);
   };
+  bool legendsWritten = false;
+  auto writeLegends = [&](std::vector<std::string>& written) {
+    for (const auto& [path, legend] : legends) {
+      writeDisplayImage(legend, path);
+      written.push_back(path);
+      if (!args.quiet) std::fprintf(stderr, "geri: wrote %s\n", path.c_str());
+    }
+    legendsWritten = true;
+  };
   std::unique_ptr<Renderer> renderer;
   if (!frames.empty()) renderer = std::make_unique<Renderer>(scene, options);
   for (const int frame : frames) {
@@ -136,13 +145,20 @@ int runRender(const RenderArguments& args) {
     const Image image = renderer->renderFrame(frame);
     const std::string output = framePath(scene.render.output, frame);
     const std::string preview = scene.render.preview.empty() ? "" : framePath(scene.render.preview, frame);
-    // Each file is written whole or not at all; and if the frame's preview fails, its EXR goes too,
-    // so that a frame is either complete or absent.
+    // Each file is written whole or not at all; and if one of the frame's files fails, the ones
+    // already written for it go too, so that a frame is either complete or absent. Legends go with
+    // the first frame rendered.
+    std::vector<std::string> written;
     try {
       writeExr(image, output, scene.render.pixelType);
-      if (!preview.empty()) writePreview(image, preview);
+      written.push_back(output);
+      if (!preview.empty()) {
+        writePreview(image, preview);
+        written.push_back(preview);
+      }
+      if (!legendsWritten) writeLegends(written);
     } catch (...) {
-      std::remove(output.c_str());
+      for (const std::string& path : written) std::remove(path.c_str());
       throw;
     }
     ++framesDone;
@@ -155,9 +171,14 @@ int runRender(const RenderArguments& args) {
     }
   }
   progress.finish();
-  for (const auto& [path, legend] : legends) {
-    writeDisplayImage(legend, path);
-    if (!args.quiet) std::fprintf(stderr, "geri: wrote %s\n", path.c_str());
+  if (!legendsWritten) {  // every frame was there already
+    std::vector<std::string> written;
+    try {
+      writeLegends(written);
+    } catch (...) {
+      for (const std::string& path : written) std::remove(path.c_str());
+      throw;
+    }
   }
   if (!args.quiet && frames.size() > 1) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
