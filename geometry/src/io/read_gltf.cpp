@@ -6,6 +6,7 @@
 #include "readers.h"
 
 #include "geri/core/transform.h"
+#include "geri/geometry/gltf_layout.h"
 
 // Debian ships tinygltf as a shared library with the implementation (and its stb/json
 // dependencies) compiled in, so only the declarations are needed here.
@@ -25,63 +26,17 @@ namespace geri::meshio {
 
 namespace {
 
+using gltf::componentBytes;
+using gltf::componentsOf;
+using gltf::componentTypeName;
+using gltf::typeName;
+
 std::string accessorName(int index) { return "accessor " + std::to_string(index); }
 
 std::string primitiveName(const tinygltf::Model& model, size_t mesh, size_t primitive) {
   std::string name = "mesh " + std::to_string(mesh);
   if (!model.meshes[mesh].name.empty()) name += " ('" + model.meshes[mesh].name + "')";
   return name + " primitive " + std::to_string(primitive);
-}
-
-size_t componentBytes(int componentType) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-  }
-  return 0;
-}
-
-const char* componentTypeName(int componentType) {
-  switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-    case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
-  }
-  return "an unknown component type";
-}
-
-int componentsOf(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-  }
-  return 0;
-}
-
-const char* typeName(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
-  }
-  return "an unknown type";
 }
 
 // An accessor whose every element has been checked to lie inside its buffer.
