@@ -202,6 +202,9 @@ int turntable(int threads, int triangles, bool shutter) {
   RenderStats stats;
   options.stats = &stats;
 
+  // The bare build first as well as last: the process's first Embree device pays one-off start-up.
+  const double bareBefore = bareEmbree(scene, threads).buildSeconds;
+
   // One renderer for the sequence.
   const auto sequenceStart = Clock::now();
   double updates = 0, traces = 0, build = 0;
@@ -221,22 +224,25 @@ int turntable(int threads, int triangles, bool shutter) {
   // A fresh renderer per frame, as a renderer without instancing would work.
   const auto freshStart = Clock::now();
   double freshBuilds = 0;
+  std::vector<double> freshBuild;
   for (int k = 0; k < frames; ++k) {
     Renderer renderer(scene, options);
     renderer.renderFrame(k);
     freshBuilds += stats.buildSeconds + stats.updateSeconds;
+    freshBuild.push_back(stats.buildSeconds);
   }
   const double freshSeconds = std::chrono::duration<double>(Clock::now() - freshStart).count();
 
-  const BareResult bare = bareEmbree(scene, threads);
+  const double bareBuild = std::min(bareBefore, bareEmbree(scene, threads).buildSeconds);
   const double sequenceBvh = build + updates;
-  std::printf("bare Embree: one BVH build of the mesh %.3f s\n", bare.buildSeconds);
+  std::printf("bare Embree: one BVH build of the mesh %.3f s (the better of one before and one after); geri's, median"
+              " of the fresh renderers' %.3f s\n", bareBuild, median(freshBuild));
   std::printf("sequence, one Renderer: mesh BVH %.3f s once + top-level updates %.3f s in all (median %.2f ms/frame)"
               " = %.3f s of BVH work, %.2fx one bare build; trace %.2f s; total %.2f s\n",
-              build, updates, 1e3 * median(perFrameUpdate), sequenceBvh, sequenceBvh / bare.buildSeconds, traces,
+              build, updates, 1e3 * median(perFrameUpdate), sequenceBvh, sequenceBvh / bareBuild, traces,
               sequenceSeconds);
   std::printf("fresh Renderer per frame: %.3f s of BVH work, %.2fx one bare build; total %.2f s\n", freshBuilds,
-              freshBuilds / bare.buildSeconds, freshSeconds);
+              freshBuilds / bareBuild, freshSeconds);
   std::printf("BVH work, fresh per frame / one Renderer: %.1fx; whole sequence: %.2fx\n", freshBuilds / sequenceBvh,
               freshSeconds / sequenceSeconds);
   return 0;
