@@ -101,3 +101,13 @@ geri_cli_bad(frames-without-pattern ${CMAKE_SOURCE_DIR}/scenes/turntable.json
   "bad-frames-without-pattern.exr\" has no frame-number pattern, but 3 frames are to be rendered; put #### \\(or %04d\\) in the file name"
   --frames 1-3)
 geri_cli_bad(bad-frame-range ${CMAKE_SOURCE_DIR}/scenes/turntable.json "--frames: .9-3. ends before it starts" --frames 9-3)
+
+# Interrupted sequences and sample values that would not be finite.
+add_test(NAME cli.interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:geri>
+                                    ${CMAKE_SOURCE_DIR}/scenes/turntable.json ${CLI_OUT}/interrupt)
+set_tests_properties(cli.interrupt PROPERTIES LABELS cli)
+add_test(NAME cli.nonfinite-warns COMMAND geri render ${BAD}/nonfinite.json -o ${CLI_OUT}/nonfinite.exr)
+set_tests_properties(cli.nonfinite-warns PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "geri: warning: [0-9]+ samples of frame 0 gave NaN or infinite radiance \\(the first at pixel [0-9]+, [0-9]+\\); they are left out of their pixels")
+geri_cli_bad(nonfinite-strict ${BAD}/nonfinite.json "samples of frame 0 gave NaN or infinite radiance.*--strict refuses the frame" --strict)
+geri_cli_bad(too-subdivided ${BAD}/too-subdivided.json "7 levels of subdivision would make about 1.14e[+]08 faces from 6966; at most 33554432")

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -298,7 +299,34 @@ std::vector<Vec3f> limitNormals(const Far::TopologyRefiner& refiner, const std::
 
 }  // namespace
 
+namespace {
+
+// The face count `levels` uniform steps make, known before any work: one step turns an n-gon into
+// n quads (Catmull-Clark, bilinear on polygons) or a triangle into 4 (Loop, Butterfly, bilinear on
+// triangles); later steps multiply by 4. Refused past kMaxSubdividedFaces, where the result would
+// take gigabytes (about 200 bytes a face through the pipeline and the renderer).
+void checkOutputSize(const PolygonMesh& mesh, const SubdivideOptions& options, const std::string& source) {
+  const bool allTriangles =
+      std::all_of(mesh.faceSizes.begin(), mesh.faceSizes.end(), [](uint32_t n) { return n == 3; });
+  const bool triangleSplit = options.scheme == SubdivisionScheme::Loop || options.scheme == SubdivisionScheme::Butterfly ||
+                             (options.scheme == SubdivisionScheme::Bilinear && allTriangles);
+  double faces = 0;
+  for (uint32_t n : mesh.faceSizes) faces += triangleSplit ? 4.0 : double(n);
+  faces *= std::pow(4.0, std::max(0, options.levels - 1));
+  if (faces > double(kMaxSubdividedFaces)) {
+    char estimate[64];
+    std::snprintf(estimate, sizeof estimate, "%.3g", faces);
+    throw InputError(at(source, "levels"), std::to_string(options.levels) + " levels of subdivision would make about " +
+                                               estimate + " faces from " + std::to_string(mesh.faceCount()) +
+                                               "; at most " + std::to_string(kMaxSubdividedFaces) +
+                                               " are allowed (use fewer levels, or simplify first)");
+  }
+}
+
+}  // namespace
+
 PolygonMesh subdivide(const PolygonMesh& mesh, const SubdivideOptions& options, const std::string& source) {
+  checkOutputSize(mesh, options, source);
   if (options.scheme == SubdivisionScheme::Butterfly) return subdivideButterfly(mesh, options, source);
 
   // Far's bilinear scheme splits every face into quads; a triangle mesh stays a triangle mesh by

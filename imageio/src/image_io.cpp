@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <unistd.h>
 
@@ -24,8 +26,10 @@ fs::path temporaryBeside(const fs::path& path) {
   return tmp;
 }
 
-void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, const void* pixels,
-                     OIIO::TypeDesc pixelFormat) {
+// Writes the image through `writePixels` (given the open output) to a temporary beside `path`,
+// then renames it into place: a file under the final name is always complete.
+void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec,
+                     const std::function<bool(OIIO::ImageOutput&)>& writePixels) {
   const fs::path target(path);
   std::error_code ec;
   if (!target.parent_path().empty()) fs::create_directories(target.parent_path(), ec);
@@ -33,7 +37,7 @@ void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec, const
   const fs::path tmp = temporaryBeside(target);
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) throw RuntimeError(path + ": no image writer for this file type (" + OIIO::geterror() + ")");
-  bool ok = out->open(tmp.string(), spec) && out->write_image(pixelFormat, pixels) && out->close();
+  bool ok = out->open(tmp.string(), spec) && writePixels(*out) && out->close();
   if (!ok) {
     const std::string why = out->geterror();
     out.reset();
@@ -64,7 +68,30 @@ void writeExr(const Image& image, const std::string& path, ExrPixelType pixelTyp
   }
   spec.attribute("compression", "zip");
   spec.attribute("Software", "geri");
-  writeAtomically(path, spec, image.pixels.data(), OIIO::TypeDesc::FLOAT);
+  if (pixelType != ExrPixelType::Half) {
+    writeAtomically(path, spec,
+                    [&](OIIO::ImageOutput& out) { return out.write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()); });
+    return;
+  }
+  // Half's largest finite value is 65504: brighter values are held there rather than written as
+  // infinity (a firefly, not a hole in every later operation on the image). Clamped a band of
+  // rows at a time, so a large image is never copied whole.
+  constexpr float kHalfMax = 65504.0f;
+  constexpr int kBand = 64;
+  const size_t channels = image.channelCount(), rowValues = size_t(image.width) * channels;
+  writeAtomically(path, spec, [&](OIIO::ImageOutput& out) {
+    std::vector<float> band(rowValues * kBand);
+    for (int y0 = 0; y0 < image.height; y0 += kBand) {
+      const int y1 = std::min(image.height, y0 + kBand);
+      const float* from = image.pixels.data() + size_t(y0) * rowValues;
+      const size_t count = size_t(y1 - y0) * rowValues;
+      for (size_t i = 0; i < count; ++i)
+        band[i] = spec.channelformats[i % channels] == OIIO::TypeDesc::HALF ? std::clamp(from[i], -kHalfMax, kHalfMax)
+                                                                            : from[i];
+      if (!out.write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, band.data())) return false;
+    }
+    return true;
+  });
 }
 
 float displayFromLinear(float linear) {
@@ -122,7 +149,7 @@ void writeRgb8(const Image& image, const std::string& path, Encode encode) {
     }
   OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
-  writeAtomically(path, spec, pixels.data(), OIIO::TypeDesc::UINT8);
+  writeAtomically(path, spec, [&](OIIO::ImageOutput& out) { return out.write_image(OIIO::TypeDesc::UINT8, pixels.data()); });
 }
 
 }  // namespace

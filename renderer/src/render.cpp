@@ -12,11 +12,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -302,15 +306,33 @@ class TileRenderer {
     shutterSeconds_ = double(rs.shutterClose - rs.shutterOpen) / rs.fps;
   }
 
-  void renderTile(int x0, int y0, int x1, int y1) const {
+  // Samples whose radiance came out NaN or infinite: left out of their pixels, counted, and the
+  // first (in image order) remembered, so that nothing non-finite reaches the output.
+  struct NonFinite {
+    size_t samples = 0;
+    int x = -1, y = -1;
+    void add(int px, int py, size_t count) {
+      if (count == 0) return;
+      if (samples == 0 || py < y || (py == y && px < x)) x = px, y = py;
+      samples += count;
+    }
+  };
+
+  void renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFinite, std::mutex& nonFiniteMutex) const {
     size_t shadowRays = 0;
+    NonFinite tile;
     for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) renderPixel(x, y, shadowRays);
+      for (int x = x0; x < x1; ++x) tile.add(x, y, renderPixel(x, y, shadowRays));
     shadowRays_ += shadowRays;  // once per tile: a shared counter per ray would cost more than the ray
+    if (tile.samples) {
+      std::lock_guard<std::mutex> lock(nonFiniteMutex);
+      nonFinite.add(tile.x, tile.y, tile.samples);
+    }
   }
 
  private:
-  void renderPixel(int x, int y, size_t& shadowRays) const {
+  // Renders pixel (x, y) into the image; returns how many of its samples were not finite.
+  size_t renderPixel(int x, int y, size_t& shadowRays) const {
     const RenderSettings& rs = scene_.render;
     const uint32_t pattern = detail::pixelPatternKey(seed_, uint32_t(x), uint32_t(y));
     Vec3f colour(0.0f), normalSum(0.0f), albedoSum(0.0f);
@@ -318,6 +340,7 @@ class TileRenderer {
     float nearestDepth = std::numeric_limits<float>::infinity();
     float objectId = 0.0f, objectIdDistance = std::numeric_limits<float>::infinity();
     Material falseColour;  // a false-colour material's Phong terms at the current hit
+    size_t nonFinite = 0;
     float attributeSums[64] = {};  // the attribute AOVs' channels (aovChannelCount() checks the bound)
     TraceContext context;
     rtcInitIntersectContext(&context.rtc);
@@ -358,7 +381,9 @@ class TileRenderer {
       const ObjectAttributes& attributes = attributes_[size_t(hit.objectIndex)];
       const Material* material = &materialAt(hit, falseColour);
       const uint32_t sampleKey = uint32_t(detail::mixBits((uint64_t(pattern) << 32) | s));
-      colour += shadeSurface(hit, *material, direction, 0, sampleKey, context, shadowRays);
+      const Vec3f radiance = shadeSurface(hit, *material, direction, 0, sampleKey, context, shadowRays);
+      if (std::isfinite(radiance.x) && std::isfinite(radiance.y) && std::isfinite(radiance.z)) colour += radiance;
+      else ++nonFinite;
       coverage += 1.0f;
       normalSum += hit.shadingNormal;
       albedoSum += material->kd;
@@ -386,10 +411,11 @@ class TileRenderer {
     }
 
     const float inv = 1.0f / float(grid_.count);
+    const float colourInv = nonFinite == 0 ? inv : nonFinite < grid_.count ? 1.0f / float(grid_.count - nonFinite) : 0.0f;
     float* out = &image_.pixels[(size_t(y) * size_t(image_.width) + size_t(x)) * size_t(layout_.count)];
-    out[0] = colour.x * inv;
-    out[1] = colour.y * inv;
-    out[2] = colour.z * inv;
+    out[0] = colour.x * colourInv;
+    out[1] = colour.y * colourInv;
+    out[2] = colour.z * colourInv;
     out[3] = coverage * inv;
     if (layout_.z >= 0) out[layout_.z] = nearestDepth;
     if (layout_.normal >= 0) {
@@ -406,6 +432,7 @@ class TileRenderer {
     for (const auto& channel : layout_.attributes) {
       for (int c = 0; c < channel.components; ++c) out[channel.offset + c] = attributeSums[channel.offset - 4 + c] * inv;
     }
+    return nonFinite;
   }
 
   // The hit's material; for a false-colour or textured one, its shading terms at the hit, in
@@ -662,6 +689,52 @@ constexpr int kMotionTimeSteps = 9;
 
 }  // namespace
 
+RenderMemory estimateRenderMemory(const Scene& scene) {
+  RenderMemory m;
+  size_t channels = 4;
+  for (const std::string& aov : scene.render.aovs) channels += aovChannels(scene, aov).size();
+  m.imageBytes = double(scene.render.width) * double(scene.render.height) * double(channels) * sizeof(float);
+  // A generous figure for Embree's triangle BVH at medium quality (nodes and four-triangle leaves)
+  // beside its copy of the vertices.
+  for (const Object& o : scene.objects)
+    m.accelerationBytes += 80.0 * double(o.mesh.triangleCount()) + 12.0 * double(o.mesh.positions.size());
+  return m;
+}
+
+namespace {
+
+std::string gibibytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GiB", bytes / double(1ull << 30));
+  return text;
+}
+
+// The memory the system can give now (MemAvailable), or the physical memory where that is unknown.
+double availableMemory() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib;
+  while (meminfo >> key >> kib) {
+    if (key == "MemAvailable:") return kib * 1024.0;
+    meminfo.ignore(256, '\n');
+  }
+  return double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+}
+
+}  // namespace
+
+void checkRenderMemory(const Scene& scene, double available) {
+  const RenderMemory need = estimateRenderMemory(scene);
+  if (!(available > 0) || need.total() <= 0.9 * available) return;
+  size_t channels = 4;
+  for (const std::string& aov : scene.render.aovs) channels += aovChannels(scene, aov).size();
+  throw RuntimeError("the render would need about " + gibibytes(need.total()) + " (image " + gibibytes(need.imageBytes) +
+                     ": " + std::to_string(scene.render.width) + "x" + std::to_string(scene.render.height) + " pixels x " +
+                     std::to_string(channels) + " channels; acceleration structures " +
+                     gibibytes(need.accelerationBytes) + "), but this machine has " + gibibytes(available) +
+                     " available; lower render.width and height, the AOVs or the mesh detail");
+}
+
 struct Renderer::Impl {
   const Scene& scene;
   RenderOptions options;
@@ -702,6 +775,7 @@ Renderer::Renderer(const Scene& scene, const RenderOptions& options) : impl_(std
   layout.count = int(r.channelNames.size());
   // The per-pixel accumulator of attribute channels is a fixed array.
   if (layout.count - 4 > 64) throw RuntimeError("too many AOV channels (" + std::to_string(layout.count - 4) + "); at most 64");
+  checkRenderMemory(scene, availableMemory());
   r.timeSteps = rs.motionBlur() && scene.animated() ? kMotionTimeSteps : 1;
   using Clock = std::chrono::steady_clock;
   r.arena.execute([&] {
@@ -737,12 +811,14 @@ Image Renderer::renderFrame(int frame) {
     const int tilesY = (rs.height + kTileSize - 1) / kTileSize;
     const size_t tileCount = size_t(tilesX) * size_t(tilesY);
     std::atomic<size_t> done{0};
-    std::mutex progressMutex;
+    std::mutex progressMutex, nonFiniteMutex;
+    TileRenderer::NonFinite nonFinite;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tileCount, 1), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t t = range.begin(); t != range.end(); ++t) {
+        if (r.options.cancel && r.options.cancel->load()) return;  // the tiles left are skipped
         const int tx = int(t % size_t(tilesX)), ty = int(t / size_t(tilesX));
         tiles.renderTile(tx * kTileSize, ty * kTileSize, std::min(rs.width, (tx + 1) * kTileSize),
-                         std::min(rs.height, (ty + 1) * kTileSize));
+                         std::min(rs.height, (ty + 1) * kTileSize), nonFinite, nonFiniteMutex);
         const size_t finished = ++done;
         if (r.options.progress) {
           std::lock_guard<std::mutex> lock(progressMutex);
@@ -750,7 +826,11 @@ Image Renderer::renderFrame(int frame) {
         }
       }
     });
+    if (r.options.cancel && r.options.cancel->load()) throw RenderCancelled();
     if (r.options.stats) {
+      r.options.stats->nonFiniteSamples = nonFinite.samples;
+      r.options.stats->nonFiniteX = nonFinite.x;
+      r.options.stats->nonFiniteY = nonFinite.y;
       r.options.stats->buildSeconds = r.buildSeconds;
       r.options.stats->updateSeconds = std::chrono::duration<double>(traceStart - updateStart).count();
       r.options.stats->traceSeconds = std::chrono::duration<double>(Clock::now() - traceStart).count();

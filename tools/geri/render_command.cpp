@@ -1,4 +1,5 @@
 #include "commands.h"
+#include "interrupt.h"
 #include "progress.h"
 
 #include "geri/core/error.h"
@@ -8,12 +9,17 @@
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <regex>
+
+#include <signal.h>
+#include <sys/types.h>
 
 namespace geri::cli {
 
@@ -30,6 +36,7 @@ struct RenderArguments {
   std::optional<int> frame, frameStep;
   std::string frames;
   bool resume = false;
+  bool strict = false;
   bool quiet = false;
 };
 
@@ -79,6 +86,34 @@ void checkFramePatterns(const Scene& scene) {
   check(r.preview, "render.preview");
 }
 
+// Temporaries of `path` left by a process that no longer runs (killed while writing): hidden
+// ".<stem>.tmp<pid><ext>" files beside it (imageio's naming).
+void removeStaleTemporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const std::string prefix = "." + target.stem().string() + ".tmp", extension = target.extension().string();
+  std::error_code ec;
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + extension.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - extension.size(), extension.size(), extension) != 0)
+      continue;
+    const std::string pid = name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
+    fs::remove(it->path(), ec);
+  }
+}
+
+// The exit of an interrupted render: 128 + the signal, as a shell reports a process it ended.
+int interrupted(int sig, size_t framesDone, size_t frames) {
+  std::fprintf(stderr, "geri: interrupted by %s after %zu of %zu frame%s; no file was left half-written, and --resume "
+                       "continues from here\n",
+               sig == SIGTERM ? "SIGTERM" : "SIGINT", framesDone, frames, frames == 1 ? "" : "s");
+  return 128 + (sig ? sig : SIGINT);
+}
+
 int runRender(const RenderArguments& args) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -110,6 +145,10 @@ int runRender(const RenderArguments& args) {
   std::vector<int> frames;
   size_t skipped = 0;
   for (int k = range.start; k <= range.end; k += range.step) {
+    if (args.resume) {
+      removeStaleTemporaries(framePath(scene.render.output, k));
+      if (!scene.render.preview.empty()) removeStaleTemporaries(framePath(scene.render.preview, k));
+    }
     const bool done = args.resume && std::filesystem::exists(framePath(scene.render.output, k)) &&
                       (scene.render.preview.empty() || std::filesystem::exists(framePath(scene.render.preview, k)));
     if (done) ++skipped;
@@ -119,7 +158,13 @@ int runRender(const RenderArguments& args) {
     std::fprintf(stderr, "geri: --resume: %zu of %d frames are already rendered\n", skipped, range.count());
 
   ProgressReporter progress("render", ProgressReporter::styleFor(args.quiet));
+  // From here on the first SIGINT or SIGTERM stops the render between tiles, or after the file
+  // being written; completed frames stay, and --resume continues.
+  const InterruptGuard interrupt;
+  RenderStats stats;
   RenderOptions options;
+  options.cancel = &interrupt.requested();
+  options.stats = &stats;
   options.textures = textures.get();
   if (args.threads) options.threads = *args.threads;
   size_t framesDone = 0;
@@ -142,8 +187,24 @@ int runRender(const RenderArguments& args) {
       progress.setLabel("render frame " + std::to_string(frame) + " (" + std::to_string(framesDone + 1) + " of " +
                         std::to_string(frames.size()) + ")");
     const auto frameStart = Clock::now();
-    const Image image = renderer->renderFrame(frame);
+    std::optional<Image> rendered;
+    try {
+      rendered = renderer->renderFrame(frame);
+    } catch (const RenderCancelled&) {
+      progress.finish();
+      return interrupted(interrupt.signal(), framesDone, frames.size());
+    }
+    const Image& image = *rendered;
     const std::string output = framePath(scene.render.output, frame);
+    if (stats.nonFiniteSamples > 0) {
+      const std::string what = std::to_string(stats.nonFiniteSamples) + " sample" +
+                               (stats.nonFiniteSamples == 1 ? "" : "s") + " of frame " + std::to_string(frame) +
+                               " gave NaN or infinite radiance (the first at pixel " + std::to_string(stats.nonFiniteX) +
+                               ", " + std::to_string(stats.nonFiniteY) + ")";
+      if (args.strict) throw RuntimeError(what + "; --strict refuses the frame, so " + output + " is not written");
+      progress.finish();
+      std::fprintf(stderr, "geri: warning: %s; they are left out of their pixels\n", what.c_str());
+    }
     const std::string preview = scene.render.preview.empty() ? "" : framePath(scene.render.preview, frame);
     // Each file is written whole or not at all; and if one of the frame's files fails, the ones
     // already written for it go too, so that a frame is either complete or absent. Legends go with
@@ -162,6 +223,10 @@ int runRender(const RenderArguments& args) {
       throw;
     }
     ++framesDone;
+    if (interrupt.requested() && framesDone < frames.size()) {
+      progress.finish();
+      return interrupted(interrupt.signal(), framesDone, frames.size());
+    }
     if (!args.quiet) {
       progress.finish();
       const double seconds = std::chrono::duration<double>(Clock::now() - frameStart).count();
@@ -205,6 +270,7 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   cmd->add_option("--frames", args->frames, "Render the frames FIRST-LAST (inclusive)")->excludes("--frame");
   cmd->add_option("--frame-step", args->frameStep, "Render every Nth frame of the range")->check(CLI::Range(1, 9999999));
   cmd->add_flag("--resume", args->resume, "Skip frames whose output already exists");
+  cmd->add_flag("--strict", args->strict, "Fail on NaN or infinite sample values instead of leaving them out");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or summary output");
   return [args] { return runRender(*args); };
 }

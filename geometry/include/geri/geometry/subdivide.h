@@ -43,11 +43,15 @@ struct SubdivideOptions {
   bool limitNormals = false;  // per-vertex normals of the limit surface (not for bilinear/butterfly)
 };
 
+// The most faces a subdivision may produce (about 6 GiB through the pipeline and the renderer).
+constexpr size_t kMaxSubdividedFaces = size_t(1) << 25;
+
 // Subdivides `mesh` uniformly. Loop and Butterfly need triangles (InputError otherwise);
 // Catmull-Clark and bilinear take any polygons. UVs follow as face-varying data, so seams stay
 // seams; per-vertex normals are dropped (recomputed downstream) unless limitNormals gives
 // exact ones. Face materials follow their faces. Throws InputError naming `source` for a
-// crease on an edge the mesh does not have, an out-of-range vertex, or levels out of range.
+// crease on an edge the mesh does not have, an out-of-range vertex, levels out of range, or a
+// result of more than kMaxSubdividedFaces faces (checked before any work).
 PolygonMesh subdivide(const PolygonMesh& mesh, const SubdivideOptions& options, const std::string& source);
 
 }  // namespace geri
