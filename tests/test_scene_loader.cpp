@@ -463,3 +463,29 @@ TEST_SUITE("scene_loader") {
     }
   }
 }
+
+TEST_SUITE("scene_loader") {
+  TEST_CASE("scene paths that are missing, directories, symlink loops or garbage") {
+    const fs::path dir = scratch() / "paths";
+    fs::create_directories(dir);
+    auto error = [](const fs::path& p) {
+      try {
+        loadScene(p.string());
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+      return std::string("(no error)");
+    };
+    CHECK(error(dir / "none.json").find("none.json: file does not exist") != std::string::npos);
+    CHECK(error(dir).find("is a directory; expected a scene file") != std::string::npos);
+    std::error_code ec;
+    fs::create_symlink(dir / "b.json", dir / "a.json", ec);
+    fs::create_symlink(dir / "a.json", dir / "b.json", ec);
+    CHECK(error(dir / "a.json").find("a.json: cannot read the file: Too many levels of symbolic links") != std::string::npos);
+    // UTF-16 text (with its byte-order mark) and binary garbage are not JSON.
+    writeFile(dir / "utf16.json", std::string("\xff\xfe{\0}\0", 6));
+    CHECK(error(dir / "utf16.json").find("utf16.json:1:1: invalid JSON") != std::string::npos);
+    writeFile(dir / "garbage.json", std::string("\x00\x13\x9c\xff\x01", 5));
+    CHECK(error(dir / "garbage.json").find("garbage.json:1:1: invalid JSON") != std::string::npos);
+  }
+}

@@ -47,7 +47,10 @@ namespace fs = std::filesystem;
 
 std::string readTextFile(const std::string& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError({path, 0, 0, ""}, "file does not exist");
+  const fs::file_status status = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw InputError({path, 0, 0, ""}, "cannot read the file: " + ec.message());  // a symlink loop, say
+  if (!fs::exists(status)) throw InputError({path, 0, 0, ""}, "file does not exist");
   if (fs::is_directory(path, ec)) throw InputError({path, 0, 0, ""}, "is a directory; expected a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0, ""}, "cannot open file for reading");
