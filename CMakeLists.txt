@@ -20,6 +20,7 @@ endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
+include(cmake/Fuzz.cmake)
 
 add_subdirectory(core)
 add_subdirectory(geometry)

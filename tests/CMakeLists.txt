@@ -40,3 +40,4 @@ endforeach()
 
 include(cli_tests.cmake)
 include(reference_tests.cmake)
+add_subdirectory(fuzz)
