@@ -6,6 +6,7 @@
 #include "geri/geometry/mesh.h"
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,13 +20,11 @@ PolygonMesh readPly(const std::string& path);
 PolygonMesh readOff(const std::string& path);
 PolygonMesh readGltf(const std::string& path, bool binary);
 
-// The whole file's bytes, for the readers that parse from memory: mapped where the system
-// allows (reading a large file through read() costs a copy and a page fault per page of the
-// copy), read into a buffer otherwise. Throws InputError when it cannot be opened or read.
+// The whole file's bytes, read into memory (not mapped: see read_mesh.cpp), for the readers
+// that parse from memory. Throws InputError when it cannot be opened or read.
 class FileBytes {
  public:
   explicit FileBytes(const std::string& path);
-  ~FileBytes();
   FileBytes(const FileBytes&) = delete;
   FileBytes& operator=(const FileBytes&) = delete;
 
@@ -34,8 +33,7 @@ class FileBytes {
  private:
   const char* data_ = nullptr;
   size_t size_ = 0;
-  void* mapping_ = nullptr;
-  std::string buffer_;
+  std::unique_ptr<char[]> storage_;
 };
 
 // Reserves room for `count` elements in an array the reader is about to fill front to back,
