@@ -1081,6 +1081,9 @@ void importGltf(const GltfInclude& include, Scene& scene) {
   std::string errors, warnings;
   bool ok = false;
   const bool binary = isBinaryGltf(include.path);
+  const std::string includedFrom = " (included from " + include.sceneFile + " at " + include.where + ")";
+  const std::string problem = gltf::containerProblem(include.path, binary);
+  if (!problem.empty()) throw InputError({include.path, 0, 0, ""}, problem + includedFrom);
   try {
     ok = binary ? loader.LoadBinaryFromFile(&model, &errors, &warnings, include.path)
                 : loader.LoadASCIIFromFile(&model, &errors, &warnings, include.path);
@@ -1093,7 +1096,6 @@ void importGltf(const GltfInclude& include, Scene& scene) {
   }
   errors = trimmed(errors);
   warnings = trimmed(warnings);
-  const std::string includedFrom = " (included from " + include.sceneFile + " at " + include.where + ")";
   if (!ok || !errors.empty()) {
     std::string message = errors.empty() ? "tinygltf could not read the file" : errors;
     if (!warnings.empty()) message += "; " + warnings;

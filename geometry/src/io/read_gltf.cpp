@@ -406,6 +406,8 @@ bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, i
 }  // namespace
 
 PolygonMesh readGltf(const std::string& path, bool binary) {
+  const std::string problem = gltf::containerProblem(path, binary);
+  if (!problem.empty()) fail(path, 0, "", problem);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&ignoreImage, nullptr);
   tinygltf::Model model;

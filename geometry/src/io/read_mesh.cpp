@@ -135,6 +135,9 @@ std::string lowercaseExtension(const std::string& path) {
 void requireReadableFile(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
+  // ELOOP (a symlink loop), EACCES on a parent directory and the like are not "does not exist".
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    meshio::fail(path, 0, "", "cannot access the mesh file: " + ec.message() + "; expected a readable mesh file");
   if (ec || !std::filesystem::exists(status))
     meshio::fail(path, 0, "", "mesh file does not exist; expected a path to an existing OBJ, PLY, OFF or glTF file");
   if (std::filesystem::is_directory(status))
@@ -164,6 +167,11 @@ PolygonMesh readMesh(const std::string& path) {
   requireReadableFile(path);
   PolygonMesh mesh = reader(path);
   checkMeshIndices(mesh, path);
+  // Nothing downstream can use a mesh without faces, and every format reads an empty or
+  // all-comment file as one; said here, where the file is known.
+  if (mesh.faceCount() == 0)
+    meshio::fail(path, 0, "", "the file holds no faces (" + std::to_string(mesh.positions.size()) +
+                                  " vertices); expected a mesh with at least one face");
   return mesh;
 }
 

@@ -6,6 +6,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -130,12 +131,36 @@ Vec3f flatNormal(const std::vector<Vec3f>& positions, const uint32_t* corners, u
 
 }  // namespace
 
-// tinyobjloader reads "nan", "inf" and other words in a coordinate as 0, silently; one pass
-// over the vertex statements catches them before they become a wrong mesh.
-void rejectNonNumericCoordinates(const std::string& path) {
+// What tinyobjloader lets through silently, caught in one pass over the file before it becomes
+// a wrong or empty mesh: "nan", "inf" and other words in a coordinate (read as 0), faces of
+// fewer than three vertices (dropped), and NUL bytes, which mean UTF-16 text or binary data
+// (read as no statements at all).
+void rejectWhatTinyobjloaderIgnores(const std::string& path) {
   const FileBytes file(path);
   const std::string_view text = file.view();
+  const size_t nul = text.find('\0');
+  if (nul != std::string_view::npos) {
+    const bool utf16 = text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF'));
+    fail(path, 1 + int(std::count(text.begin(), text.begin() + std::ptrdiff_t(nul), '\n')), "",
+         std::string(utf16 ? "the file is UTF-16 text" : "the file holds a NUL byte at offset " + std::to_string(nul) +
+                                                            " (binary data or UTF-16 text)") +
+             "; expected OBJ text in ASCII or UTF-8");
+  }
   forEachLine(text, [&](int line, size_t p, size_t end) {
+    if (p + 1 < end && text[p] == 'f' && (text[p + 1] == ' ' || text[p + 1] == '\t')) {
+      size_t arguments = 0;
+      bool inArgument = false;
+      for (size_t q = p + 1; q < end && text[q] != '#'; ++q) {
+        const bool blank = std::isspace(static_cast<unsigned char>(text[q])) != 0;
+        if (!blank && !inArgument) ++arguments;
+        inArgument = !blank;
+      }
+      if (arguments < 3)
+        fail(path, line, "f statement",
+             "face has " + std::to_string(arguments) + (arguments == 1 ? " vertex" : " vertices") +
+                 "; expected at least three (or is the file truncated?)");
+      return false;
+    }
     if (p >= end || text[p] != 'v') return false;
     size_t q = p + 1;
     if (q < end && (text[q] == 'n' || text[q] == 't' || text[q] == 'p')) ++q;
@@ -158,7 +183,7 @@ void rejectNonNumericCoordinates(const std::string& path) {
 }
 
 PolygonMesh readObj(const std::string& path) {
-  rejectNonNumericCoordinates(path);
+  rejectWhatTinyobjloaderIgnores(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;

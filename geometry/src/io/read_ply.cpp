@@ -142,8 +142,11 @@ PlyHeader parseHeader(std::string_view text, const std::string& path) {
     pos = newline + 1;
 
     if (line == 1) {
-      if (words.size() != 1 || words[0] != "ply")
-        fail(path, 1, "header", "file does not start with 'ply'; expected a PLY file");
+      if (words.size() != 1 || words[0] != "ply") {
+        const bool utf16 = text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF'));
+        fail(path, 1, "header", utf16 ? "the file is UTF-16 text; expected a PLY file (its header in ASCII)"
+                                      : "file does not start with 'ply'; expected a PLY file");
+      }
       continue;
     }
     if (words.empty()) continue;

@@ -1,9 +1,11 @@
-// The glTF 2.0 accessor layout enums (componentType, type) as sizes and names, for the two
+// The glTF 2.0 accessor layout enums (componentType, type) as sizes and names, and a check of
+// the file container (GLB header and chunks, or JSON text encoding), for the two
 // readers of glTF: mesh files (geometry/src/io/read_gltf.cpp) and scene includes
 // (scene/src/gltf_import.cpp).
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace geri::gltf {
@@ -12,5 +14,12 @@ size_t componentBytes(int componentType);            // 0 for an unknown type
 std::string componentTypeName(int componentType);    // "UNSIGNED_SHORT", …
 int componentsOf(int type);                          // SCALAR 1 … MAT4 16; 0 for an unknown type
 std::string typeName(int type);                      // "VEC3", …
+
+// What is wrong with the container of the glTF file at `path`, or "" when nothing is: for a
+// .glb (`binary`), the 12-byte header (magic, version 2, total length within the file) and the
+// chunk headers (JSON first, every chunk inside the declared length); for JSON, text that is
+// not UTF-8 (UTF-16 or UTF-32, which tinygltf would only report as a parse error at 1:1).
+// tinygltf checks less and says less ("Invalid glTF binary."), so the readers ask this first.
+std::string containerProblem(const std::string& path, bool binary);
 
 }  // namespace geri::gltf
