@@ -101,3 +101,27 @@ geri_cli_bad(frames-without-pattern ${CMAKE_SOURCE_DIR}/scenes/turntable.json
   "bad-frames-without-pattern.exr\" has no frame-number pattern, but 3 frames are to be rendered; put #### \\(or %04d\\) in the file name"
   --frames 1-3)
 geri_cli_bad(bad-frame-range ${CMAKE_SOURCE_DIR}/scenes/turntable.json "--frames: .9-3. ends before it starts" --frames 9-3)
+
+# Hostile mesh files (tests/data/hostile, and paths made at test time): `geri mesh subdivide`
+# must exit 1 with one message naming the file and the problem, and write nothing.
+set(HOSTILE ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile)
+function(geri_cli_mesh_hostile name in pattern)
+  add_test(NAME cli.mesh.hostile.${name}
+    COMMAND ${CMAKE_COMMAND} -DGERI=$<TARGET_FILE:geri> -DIN=${in} -DOUT=${CLI_OUT}/hostile-${name}.ply
+            "-DPATTERN=${pattern}" "-DMAKE=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_mesh_failure.cmake)
+  set_tests_properties(cli.mesh.hostile.${name} PROPERTIES LABELS cli)
+endfunction()
+geri_cli_mesh_hostile(truncated-obj ${HOSTILE}/truncated.obj "truncated.obj:6: f statement: face has 2 vertices")
+geri_cli_mesh_hostile(truncated-ply ${HOSTILE}/truncated-binary.ply "truncated-binary.ply: face 4: .*truncated")
+geri_cli_mesh_hostile(truncated-glb ${HOSTILE}/truncated.glb "truncated.glb: the GLB header declares 588 bytes but the file has 568")
+geri_cli_mesh_hostile(lying-ply ${HOSTILE}/lying-vertex-count.ply "lying-vertex-count.ply:3: header: 1000000000000 vertices")
+geri_cli_mesh_hostile(chunk-past-end ${HOSTILE}/chunk-past-end.glb "chunk-past-end.glb: BIN chunk at byte 536 claims 1000000 bytes")
+geri_cli_mesh_hostile(index-gltf ${HOSTILE}/index-out-of-range.gltf "index-out-of-range.gltf: accessor 1: index 5 .*out of range")
+geri_cli_mesh_hostile(nan-obj ${HOSTILE}/nan-vertex.obj "nan-vertex.obj:3: v statement: \"nan\" is not a finite number")
+geri_cli_mesh_hostile(empty-ply ${HOSTILE}/empty.ply "empty.ply: the file holds no faces")
+geri_cli_mesh_hostile(non-manifold ${HOSTILE}/non-manifold.obj "non-manifold.obj.*non-manifold")
+geri_cli_mesh_hostile(utf16-gltf ${HOSTILE}/utf16.gltf "utf16.gltf: the file is UTF-16")
+geri_cli_mesh_hostile(garbage-obj ${HOSTILE}/garbage.obj "garbage.obj:1: the file holds a NUL byte")
+geri_cli_mesh_hostile(missing ${HOSTILE}/nothing.ply "nothing.ply: mesh file does not exist")
+geri_cli_mesh_hostile(directory ${CLI_OUT}/hostile-folder.ply "hostile-folder.ply: is a directory" directory)
+geri_cli_mesh_hostile(symlink-loop ${CLI_OUT}/hostile-loop.ply "hostile-loop.ply: cannot access the mesh file: Too many levels of symbolic links" symlink-loop)
