@@ -739,8 +739,9 @@ TEST_CASE("OBJ: bad indices are rejected with the face and its line") {
   checkRejected(dir.write("uv.obj", head + "vt 0 0\nf 1/1 2/-3 3/1\n"), {":7:", "face 1", "texture"});
   checkRejected(dir.write("zero.obj", head + "f 0 1 2\n"), {":6:"});
   checkRejected(dir.write("garbage.obj", head + "f a b c\n"), {":6:"});
-  // Faces with fewer than 3 corners are dropped by tinyobjloader, and not counted.
-  checkRejected(dir.write("afterdropped.obj", head + "f 1 2\nf 1 2 4\n"), {":7:", "face 1"});
+  // tinyobjloader would drop faces with fewer than 3 corners silently; they are refused instead
+  // (a file cut short in its last face ends in one).
+  checkRejected(dir.write("short.obj", head + "f 1 2\nf 1 2 4\n"), {":6:", "face has 2 vertices"});
 }
 
 TEST_CASE("OBJ: infinite coordinates name the vertex and its line") {
