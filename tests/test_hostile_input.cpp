@@ -173,6 +173,31 @@ TEST_CASE("a vertex of degree one million: read and validated in linear time") {
   const double seconds = secondsSince(start);
   MESSAGE("degree-1e6 fan: read and prepared in " << seconds << " s");
   CHECK(seconds < 20.0);
+
+  // The ops whose work is quadratic in a vertex's faces refuse it, naming the vertex, at once.
+  const auto opError = [&](auto op) {
+    try {
+      op();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  geri::SubdivideOptions butterfly;
+  butterfly.scheme = geri::SubdivisionScheme::Butterfly;
+  geri::SimplifyOptions half;
+  half.ratio = 0.5;
+  PolygonMesh annotated = prepared;
+  const auto opsStart = std::chrono::steady_clock::now();
+  for (const std::string& message :
+       {opError([&] { geri::subdivide(prepared, butterfly, path); }),
+        opError([&] { geri::simplify(prepared, half, path); }),
+        opError([&] { geri::annotateCurvature(annotated, geri::CurvatureOptions{}, path); })}) {
+    INFO("message: " << message);
+    CHECK(message.find("fan.ply: vertex 0: ") != std::string::npos);
+    CHECK(message.find("used by 1000000 faces; expected at most 4096") != std::string::npos);
+  }
+  CHECK(secondsSince(opsStart) < 10.0);
 }
 
 TEST_CASE("UTF-16 text and random bytes given as OBJ, PLY or glTF") {

@@ -379,6 +379,7 @@ Vec2f midpoint(const Vec2f& a, const Vec2f& b) { return {0.5f * (a.x + b.x), 0.5
 
 PolygonMesh subdivideButterfly(const PolygonMesh& input, const SubdivideOptions& options, const std::string& source) {
   checkInput(input, options, source);
+  requireModerateVertexDegree(input, "subdivide (butterfly)", source);
 
   // Level 0: the input's topology, with the half-edge mesh's repairs. When it repaired anything
   // the repaired polygons (whose faces and vertices match the half-edge mesh) are subdivided.

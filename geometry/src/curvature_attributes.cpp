@@ -3,6 +3,7 @@
 #include "geri/geometry/curvature.h"
 
 #include "geri/core/error.h"
+#include "geri/geometry/mesh_ops.h"
 
 #include <string>
 
@@ -20,6 +21,7 @@ CurvatureSummary annotateCurvature(PolygonMesh& mesh, const CurvatureOptions& op
     corner += n;
   }
   if (triangles.empty()) throw InputError({source, 0, 0, ""}, "curvature needs a mesh with at least one face");
+  requireModerateVertexDegree(mesh, "curvature", source);
   const CurvatureField field = estimateCurvature(mesh.positions, triangles, options);
 
   auto store = [&](VertexAttribute a) {  // replacing an attribute of the same name

@@ -57,6 +57,19 @@ Vec3f polygonAreaVector(const std::vector<Vec3f>& p, const uint32_t* idx, uint32
 
 }  // namespace
 
+void requireModerateVertexDegree(const PolygonMesh& mesh, const char* op, const std::string& source) {
+  std::vector<uint32_t> faces(mesh.positions.size(), 0);
+  for (uint32_t v : mesh.faceIndices) {
+    if (v >= faces.size() || ++faces[v] <= kMaxOpVertexFaces) continue;
+    size_t total = 0;
+    for (uint32_t w : mesh.faceIndices) total += w == v;
+    throw InputError({source, 0, 0, "vertex " + std::to_string(v)},
+                     std::string(op) + ": the vertex is used by " + std::to_string(total) +
+                         " faces; expected at most " + std::to_string(kMaxOpVertexFaces) +
+                         " (the work around a vertex grows with the square of its faces)");
+  }
+}
+
 void checkMeshIndices(const PolygonMesh& mesh, const std::string& file) {
   size_t corners = 0;
   for (size_t f = 0; f < mesh.faceSizes.size(); ++f) {

@@ -1197,6 +1197,7 @@ PolygonMesh simplify(const PolygonMesh& mesh, const SimplifyOptions& options, co
   if (!(options.minTriangleQuality >= 0 && options.minTriangleQuality < 1)) {
     throw InputError({source, 0, 0, "min_triangle_quality"}, "min_triangle_quality must lie in [0, 1)");
   }
+  requireModerateVertexDegree(mesh, "simplify", source);
   SimplifyStats local;
   if (stats) *stats = SimplifyStats{};
   Simplifier simplifier(mesh, options, source);

@@ -3,6 +3,7 @@
 
 #include "geri/geometry/mesh.h"
 
+#include <cstddef>
 #include <string>
 
 namespace geri {
@@ -11,6 +12,16 @@ namespace geri {
 // index is out of range, a face has fewer than 1 corner, attribute sizes disagree with the
 // topology, or a position / normal / UV is NaN or infinite.
 void checkMeshIndices(const PolygonMesh& mesh, const std::string& file);
+
+// The most faces one vertex may have for curvature, simplification and Butterfly subdivision,
+// whose work at a vertex grows with the neighbourhoods of its neighbours: quadratic in this
+// count (a fan of 40 000 triangles took a minute to annotate with curvature). Real meshes stay
+// far below it; a hub this large is a modelling accident, refused rather than waited for.
+inline constexpr size_t kMaxOpVertexFaces = 4096;
+
+// Throws InputError naming `source` and the vertex when one is used by more than
+// kMaxOpVertexFaces faces; `op` names the operation in the message. Linear in the corners.
+void requireModerateVertexDegree(const PolygonMesh& mesh, const char* op, const std::string& source);
 
 // Drops faces with fewer than three distinct vertices or (numerically) zero area; returns
 // how many were dropped. Keeps attributes and face materials consistent.
