@@ -191,8 +191,25 @@ std::string imageExtension(const std::vector<unsigned char>& bytes) {
 // tinygltf's image callback: embedded images keep their encoded bytes (geri reads textures by
 // path through OpenImageIO, so they are cached as files later); external ones are used by their
 // URI, so their bytes are dropped. Nothing is decoded here.
-bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                      const unsigned char* bytes, int size, void*) {
+// tinygltf hands over an embedded image's buffer view without checking that the view lies
+// inside its buffer (found by tests/fuzz/fuzz_gltf), so that is checked here against the model
+// being loaded (`modelBeingLoaded`, whose buffers and views are parsed before the images).
+bool keepEncodedImage(tinygltf::Image* image, const int imageIndex, std::string* error, std::string*, int, int,
+                      const unsigned char* bytes, int size, void* modelBeingLoaded) {
+  const auto& model = *static_cast<const tinygltf::Model*>(modelBeingLoaded);
+  if (image->uri.empty() && image->bufferView >= 0) {
+    // tinygltf has checked that the view and its buffer exist.
+    const tinygltf::BufferView& view = model.bufferViews[size_t(image->bufferView)];
+    const size_t bufferBytes = model.buffers[size_t(view.buffer)].data.size();
+    if (view.byteOffset > bufferBytes || view.byteLength > bufferBytes - view.byteOffset) {
+      if (error)
+        *error += "images[" + std::to_string(imageIndex) + "]: buffer view " + std::to_string(image->bufferView) +
+                  " (bytes " + std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) +
+                  ") is out of range of buffer " + std::to_string(view.buffer) + " (" + std::to_string(bufferBytes) +
+                  " bytes); expected the image's bytes inside the buffer";
+      return false;
+    }
+  }
   if (image->uri.empty() && bytes && size > 0) image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
@@ -1076,8 +1093,8 @@ bool isBinaryGltf(const std::string& path) {
 
 void importGltf(const GltfInclude& include, Scene& scene) {
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&keepEncodedImage, nullptr);
   tinygltf::Model model;
+  loader.SetImageLoader(&keepEncodedImage, &model);
   std::string errors, warnings;
   bool ok = false;
   const bool binary = isBinaryGltf(include.path);
