@@ -263,4 +263,24 @@ TEST_CASE("a scene naming a hostile mesh says which object asked for it") {
   CHECK(message.find("objects[0]") != std::string::npos);
 }
 
+TEST_CASE("a glTF include whose embedded image overruns its buffer (found by fuzz_gltf)") {
+  ScratchDir dir;
+  dir.write("image.gltf", R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 4, "uri": "data:application/octet-stream;base64,AAAAAA=="}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 100}],
+    "images": [{"bufferView": 0, "mimeType": "image/png"}]})");
+  const std::string scene = R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 40},
+    "include": "image.gltf"})";
+  std::string message;
+  try {
+    geri::loadSceneFromText(scene, dir.path("scene.json"));
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  INFO("message: " << message);
+  CHECK(message.find("image.gltf") != std::string::npos);
+  CHECK(message.find("images[0]: buffer view 0 (bytes 0 + 100) is out of range of buffer 0 (4 bytes)") !=
+        std::string::npos);
+}
+
 }  // TEST_SUITE
