@@ -135,12 +135,6 @@ inline double triangleQuality(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
   return sum > 0 ? 2.0 * std::sqrt(3.0) * area2 / sum : 0.0;
 }
 
-// atan2(‖a×b‖, a·b) needs neither normalisation nor clamping, and unlike acos stays accurate
-// for nearly parallel vectors (the common case: neighbouring face normals).
-inline double angleBetween(const Vec3d& a, const Vec3d& b) {
-  return std::atan2(length(cross(a, b)), dot(a, b));
-}
-
 // A triangle of a vertex's fan (ids after any virtual collapse, and positions), as the
 // curvature module takes it.
 using FanTriangle = CurvatureFanTriangle;
