@@ -358,3 +358,32 @@ TEST_SUITE("gltf") {
     }
   }
 }
+
+TEST_SUITE("gltf") {
+  TEST_CASE("include keys: one camera source, files that must exist, the shapes an include takes") {
+    auto error = [](const std::string& text) {
+      try {
+        loadSceneFromText(text, kSceneFile);
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+      return std::string("(no error)");
+    };
+    const std::string file = fixture("cameras_lights.gltf");
+    CHECK(error(R"({"camera": {"position": [0, 0, 5]}, "include": {"file": ")" + file + R"(", "camera": 0}})")
+              .find("include.camera: the scene has a \"camera\" block already; remove it to use a glTF camera") !=
+          std::string::npos);
+    CHECK(error(R"({"include": [{"file": ")" + file + R"(", "camera": 0}, {"file": ")" + file + R"(", "camera": 0}]})")
+              .find("include[1].camera: another include already provides the camera") != std::string::npos);
+    CHECK(error(R"({"include": "nowhere.gltf"})").find("glTF file \"" + std::string(GERI_TEST_DATA_DIR) +
+                                                       "/gltf/nowhere.gltf\" does not exist or is not a file") !=
+          std::string::npos);
+    CHECK(error(R"({"include": 3})").find("include: expected a glTF file name or an object with \"file\"") !=
+          std::string::npos);
+    CHECK(error(R"({"include": {"file": ")" + file + R"(", "light_scal": 2}})").find("did you mean \"light_scale\"") !=
+          std::string::npos);
+    // A string, an object and an array of both are the same include.
+    CHECK(loadSceneFromText(R"({"include": ")" + file + R"("})", kSceneFile).lights.size() ==
+          loadSceneFromText(R"({"include": [{"file": ")" + file + R"("}]})", kSceneFile).lights.size());
+  }
+}
