@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <cerrno>
+#include <signal.h>
 #include <unistd.h>
 
 namespace geri {
@@ -92,6 +94,24 @@ void writeExr(const Image& image, const std::string& path, ExrPixelType pixelTyp
     }
     return true;
   });
+}
+
+void removeStaleTemporaries(const std::string& path) {
+  const fs::path target(path);
+  // The names temporaryBeside() gives: ".<stem>.tmp<pid><ext>".
+  const std::string prefix = "." + target.stem().string() + ".tmp", extension = target.extension().string();
+  std::error_code ec;
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + extension.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - extension.size(), extension.size(), extension) != 0)
+      continue;
+    const std::string pid = name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
+    fs::remove(it->path(), ec);
+  }
 }
 
 float displayFromLinear(float linear) {

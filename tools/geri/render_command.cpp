@@ -9,7 +9,6 @@
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
 
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -18,8 +17,6 @@
 #include <optional>
 #include <regex>
 
-#include <signal.h>
-#include <sys/types.h>
 
 namespace geri::cli {
 
@@ -84,26 +81,6 @@ void checkFramePatterns(const Scene& scene) {
   };
   check(r.output, "render.output");
   check(r.preview, "render.preview");
-}
-
-// Temporaries of `path` left by a process that no longer runs (killed while writing): hidden
-// ".<stem>.tmp<pid><ext>" files beside it (imageio's naming).
-void removeStaleTemporaries(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const std::string prefix = "." + target.stem().string() + ".tmp", extension = target.extension().string();
-  std::error_code ec;
-  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= prefix.size() + extension.size() || name.compare(0, prefix.size(), prefix) != 0 ||
-        name.compare(name.size() - extension.size(), extension.size(), extension) != 0)
-      continue;
-    const std::string pid = name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
-    if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
-    fs::remove(it->path(), ec);
-  }
 }
 
 // The exit of an interrupted render: 128 + the signal, as a shell reports a process it ended.

@@ -15,6 +15,11 @@ namespace geri {
 // or ids above 2048 exactly). Creates missing parent folders. Throws RuntimeError on failure.
 void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType);
 
+// Every image is written to a hidden temporary beside its path and renamed into place when
+// complete. This removes the temporaries of `path` whose writing process no longer exists
+// (killed by SIGKILL, say); those of running processes stay.
+void removeStaleTemporaries(const std::string& path);
+
 // Writes the R, G, B channels of an image whose values are already display-encoded in [0, 1]
 // (a heat map, a contact sheet) as 8 bits per channel, in the format the extension names.
 void writeDisplayImage(const Image& display, const std::string& path);
