@@ -229,3 +229,67 @@ TEST_SUITE("animation") {
     CHECK_THROWS_AS(CubicPath(PathKind::BSpline, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), InputError);
   }
 }
+
+#include "geri/animation/cubic_basis.h"
+
+TEST_SUITE("animation") {
+  TEST_CASE("cubic bases: one Bezier segment written as B-spline, Catmull-Rom and Hermite converts back to itself") {
+    using P = std::array<double, 3>;
+    const P p0{0, 0, 0}, p1{1, 2, 0}, p2{3, 2, 1}, p3{4, 0, 2};
+    auto lin = [](std::initializer_list<std::pair<double, P>> terms) {
+      P r{0, 0, 0};
+      for (const auto& [w, p] : terms)
+        for (int k = 0; k < 3; ++k) r[k] += w * p[k];
+      return r;
+    };
+    // The other forms of the same segment, by inverting each conversion by hand.
+    const std::vector<P> bspline{lin({{6, p0}, {-7, p1}, {2, p2}}), lin({{2, p1}, {-1, p2}}), lin({{-1, p1}, {2, p2}}),
+                                 lin({{2, p1}, {-7, p2}, {6, p3}})};
+    const std::vector<P> catmull{lin({{1, p3}, {-6, p1}, {6, p0}}), p0, p3, lin({{1, p0}, {6, p3}, {-6, p2}})};
+    const std::vector<P> hermitePoints{p0, p3}, hermiteTangents{lin({{3, p1}, {-3, p0}}), lin({{3, p3}, {-3, p2}})};
+    for (const auto& converted : {toBezierControls<3>(CubicBasis::BSpline, bspline),
+                                  toBezierControls<3>(CubicBasis::CatmullRom, catmull),
+                                  toBezierControls<3>(CubicBasis::Hermite, hermitePoints, hermiteTangents)}) {
+      REQUIRE(converted.size() == 4);
+      const std::vector<P> expected{p0, p1, p2, p3};
+      for (size_t i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k) CHECK(converted[i][k] == doctest::Approx(expected[i][k]).epsilon(1e-12));
+    }
+    // And a B-spline evaluated by its own basis functions matches its Bezier form at every t.
+    const std::vector<P> poly{{0, 0, 0}, {1, 3, 0}, {2, -1, 1}, {4, 2, 0}, {5, 0, 3}};
+    const std::vector<P> bez = toBezierControls<3>(CubicBasis::BSpline, poly);
+    REQUIRE(bez.size() == 7);
+    for (size_t seg = 0; seg < 2; ++seg)
+      for (double t : {0.0, 0.3, 0.5, 0.9}) {
+        const double b0 = (1 - t) * (1 - t) * (1 - t) / 6, b1 = (3 * t * t * t - 6 * t * t + 4) / 6,
+                     b2 = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6, b3 = t * t * t / 6;
+        const double w = 1 - t;
+        for (int k = 0; k < 3; ++k) {
+          const double direct = b0 * poly[seg][k] + b1 * poly[seg + 1][k] + b2 * poly[seg + 2][k] + b3 * poly[seg + 3][k];
+          const double viaBezier = w * w * w * bez[3 * seg][k] + 3 * w * w * t * bez[3 * seg + 1][k] +
+                                   3 * w * t * t * bez[3 * seg + 2][k] + t * t * t * bez[3 * seg + 3][k];
+          CHECK(viaBezier == doctest::Approx(direct).epsilon(1e-12));
+        }
+      }
+    CHECK_THROWS_AS(toBezierControls<3>(CubicBasis::Hermite, hermitePoints, {}), InputError);
+    CHECK_THROWS_AS(toBezierControls<3>(CubicBasis::CatmullRom, {p0, p1, p2}), InputError);
+    CHECK_THROWS_AS(toBezierControls<3>(CubicBasis::Bezier, {p0, p1, p2, p3, p0}), InputError);
+  }
+
+  TEST_CASE("arc length of a helix fitted by a B-spline: 2π·√(r² + c²) per turn") {
+    // Control points of a uniform B-spline through which the helix (cos s, sin s, c·s) runs: for
+    // a densely sampled helix, the spline approximates it to O(h²); its length per turn converges.
+    const double r = 1, c = 0.2;
+    const int perTurn = 64;
+    std::vector<Point3> controls;
+    const double h = 2 * M_PI / perTurn;
+    // Control points that make the spline interpolate samples of the helix (the B-spline's point
+    // at a knot is (a + 4b + c)/6; for x_i = R cos(ih) this gives b_i = x_i · 3/(2 + cos h)).
+    const double radial = 3.0 / (2.0 + std::cos(h));
+    for (int i = -1; i <= perTurn + 1; ++i)
+      controls.push_back({r * radial * std::cos(i * h), r * radial * std::sin(i * h), c * i * h});
+    const CubicPath helix(PathKind::BSpline, controls);
+    const double expected = 2 * M_PI * std::sqrt(r * r + c * c);
+    CHECK(helix.length() == doctest::Approx(expected).epsilon(1e-4));
+  }
+}

@@ -1,5 +1,7 @@
 #include "geri/animation/path.h"
 
+#include "geri/animation/cubic_basis.h"
+
 #include "geri/core/error.h"
 
 #include <algorithm>
@@ -38,19 +40,9 @@ CubicPath::CubicPath(PathKind kind, std::vector<Point3> c) {
     for (size_t i = 0; i + 3 < c.size(); i += 3) segments_.push_back({{c[i], c[i + 1], c[i + 2], c[i + 3]}});
   } else {
     if (c.size() < 4) throw InputError(where, "a bspline path needs at least 4 control points, not " + std::to_string(c.size()));
-    // Each uniform B-spline span as a Bézier segment (Böhm): with control points a b c d,
-    // P0 = (a + 4b + c)/6, P1 = (2b + c)/3, P2 = (b + 2c)/3, P3 = (b + 4c + d)/6.
-    for (size_t i = 0; i + 3 < c.size(); ++i) {
-      const Point3 &a = c[i], &b = c[i + 1], &cc = c[i + 2], &d = c[i + 3];
-      Segment s;
-      for (int k = 0; k < 3; ++k) {
-        s.p[0][k] = (a[k] + 4 * b[k] + cc[k]) / 6;
-        s.p[1][k] = (2 * b[k] + cc[k]) / 3;
-        s.p[2][k] = (b[k] + 2 * cc[k]) / 3;
-        s.p[3][k] = (b[k] + 4 * cc[k] + d[k]) / 6;
-      }
-      segments_.push_back(s);
-    }
+    const std::vector<Point3> bezier = toBezierControls<3>(CubicBasis::BSpline, c);
+    for (size_t i = 0; i + 3 < bezier.size(); i += 3)
+      segments_.push_back({{bezier[i], bezier[i + 1], bezier[i + 2], bezier[i + 3]}});
   }
   cumulative_.push_back(0);
   for (size_t i = 0; i < segments_.size(); ++i) cumulative_.push_back(cumulative_.back() + segmentLength(i, 1));
