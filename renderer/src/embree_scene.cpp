@@ -165,6 +165,22 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, int timeSteps) : timeS
         lo = min(lo, w);
         hi = max(hi, w);
       }
+    } else if (object.kind == ShapeKind::Curve) {
+      // Embree's round Bézier curves: a tube of varying radius, intersected without tessellation.
+      const size_t points = object.curveControls.size() / 4, segments = (points - 1) / 3;
+      geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE);
+      auto* vertices = static_cast<float*>(
+          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), points));
+      auto* starts = static_cast<uint32_t*>(
+          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(uint32_t), segments));
+      throwIfFailed("allocating curve buffers");
+      std::memcpy(vertices, object.curveControls.data(), object.curveControls.size() * sizeof(float));
+      for (size_t k = 0; k < segments; ++k) starts[k] = uint32_t(3 * k);
+      for (size_t k = 0; k < points && !object.moves(); ++k) {
+        const float* c = &object.curveControls[4 * k];
+        lo = min(lo, Vec3f(c[0] - c[3], c[1] - c[3], c[2] - c[3]));
+        hi = max(hi, Vec3f(c[0] + c[3], c[1] + c[3], c[2] + c[3]));
+      }
     } else {
       const TriangleMesh& mesh = object.mesh;
       geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);

@@ -184,6 +184,13 @@ SurfaceHit surfaceAt(const detail::EmbreeScene& embree, const RTCRayHit& rh, Vec
     const Vec3f dqdv = float(M_PI) * Vec3f(r * cosTheta * std::cos(phi), -r * sinTheta, r * cosTheta * std::sin(phi));
     hit.dpdu = s.worldFromObject.applyToVector(dqdu);
     hit.dpdv = s.worldFromObject.applyToVector(dqdv);
+  } else if (object.kind == ShapeKind::Curve) {
+    // Embree gives the tube's surface normal at the hit (in the curve's own space).
+    hit.position = origin + rh.ray.tfar * direction;
+    const Vec3f ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    hit.geometricNormal = length(ng) > 0 ? normalize(ng) : -normalize(direction);
+    hit.shadingNormal = hit.geometricNormal;
+    hit.material = object.material;
   } else {
     const TriangleMesh& mesh = object.mesh;
     const uint32_t* tri = &mesh.triangles[size_t(rh.hit.primID) * 3];
@@ -697,7 +704,8 @@ RenderMemory estimateRenderMemory(const Scene& scene) {
   // A generous figure for Embree's triangle BVH at medium quality (nodes and four-triangle leaves)
   // beside its copy of the vertices.
   for (const Object& o : scene.objects)
-    m.accelerationBytes += 80.0 * double(o.mesh.triangleCount()) + 12.0 * double(o.mesh.positions.size());
+    m.accelerationBytes += 80.0 * double(o.mesh.triangleCount()) + 12.0 * double(o.mesh.positions.size()) +
+                           40.0 * double(o.curveControls.size());
   return m;
 }
 

@@ -1,6 +1,7 @@
 #include "geri/scene/load_scene.h"
 
 #include "geri/core/error.h"
+#include "geri/animation/cubic_basis.h"
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
@@ -505,6 +506,53 @@ class SceneLoader {
     return *meshCache_.emplace(path, std::move(mesh)).first->second;
   }
 
+  // A curve shape: {"type": "curve", "basis", "points", "tangents" (hermite), "radius" or "radii"},
+  // stored as Bézier control points with their radii, placed in world space unless it moves.
+  void readCurve(const Node& shape, Object& object) {
+    ObjectReader o(shape, {"type", "basis", "points", "tangents", "radius", "radii"});
+    o.finish();
+    object.kind = ShapeKind::Curve;
+    CubicBasis basis = CubicBasis::Bezier;
+    if (auto b = o.optional("basis")) {
+      const std::string name = b->choice({"bezier", "bspline", "catmull-rom", "hermite"}, "curve basis");
+      basis = name == "bezier" ? CubicBasis::Bezier : name == "bspline" ? CubicBasis::BSpline
+              : name == "catmull-rom"                ? CubicBasis::CatmullRom
+                                                     : CubicBasis::Hermite;
+    }
+    const Node points = o.get("points");
+    points.expectArray();
+    if (o.has("radius") && o.has("radii")) shape.fail("give \"radius\" or \"radii\", not both");
+    std::vector<double> radii(points.size(), 0.05);
+    if (auto r = o.optional("radius")) radii.assign(points.size(), r->number(1e-30, 1e30));
+    if (auto r = o.optional("radii")) {
+      r->expectArray();
+      if (r->size() != points.size())
+        r->fail("expected one radius per point: " + std::to_string(points.size()) + " points, " + std::to_string(r->size()) + " radii");
+      for (size_t i = 0; i < r->size(); ++i) radii[i] = r->element(i).number(1e-30, 1e30);
+    }
+    std::vector<std::array<double, 4>> controls, tangents;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Vec3f p = points.element(i).vec3();
+      controls.push_back({p.x, p.y, p.z, radii[i]});
+    }
+    if (auto t = o.optional("tangents")) {
+      if (basis != CubicBasis::Hermite) t->fail("\"tangents\" belong to a \"hermite\" curve");
+      t->expectArray();
+      for (size_t i = 0; i < t->size(); ++i) {
+        const Vec3f d = t->element(i).vec3();
+        tangents.push_back({d.x, d.y, d.z, 0.0});
+      }
+    }
+    std::vector<std::array<double, 4>> bezier;
+    try {
+      bezier = toBezierControls<4>(basis, controls, tangents);
+    } catch (const InputError& e) {
+      points.fail(e.problem());
+    }
+    for (const auto& c : bezier)
+      for (double v : c) object.curveControls.push_back(float(v));
+  }
+
   // "include": a glTF file name, an object {"file", "transform", "camera", "light_scale"}, or an
   // array of either.
   void readIncludes(const Node& node, Scene& scene, bool sceneHasCamera) {
@@ -605,8 +653,10 @@ class SceneLoader {
           }
           shapeMesh = makeBox(size);
           source = &shapeMesh;
+        } else if (type == "curve") {
+          readCurve(shape, object);
         } else {
-          const std::vector<std::string> choices{"sphere", "plane", "box"};
+          const std::vector<std::string> choices{"sphere", "plane", "box", "curve"};
           typeNode.fail("unknown shape \"" + type + "\"" + didYouMean(type, choices) + "; expected one of " +
                         joinQuoted(choices));
         }
@@ -617,13 +667,15 @@ class SceneLoader {
         g->expectArray();
         if (object.kind == ShapeKind::Sphere && g->size() > 0)
           g->fail("a sphere is exact and takes no geometry operations; use a mesh");
+        if (object.kind == ShapeKind::Curve && g->size() > 0) g->fail("a curve takes no geometry operations");
         for (size_t k = 0; k < g->size(); ++k) ops.push_back(detail::readGeometryOp(g->element(k)));
         for (GeometryOp& op : ops)
           if (auto* d = std::get_if<DisplaceOp>(&op); d && d->options.edgePixels > 0)
             d->options.pixelsBetween = pixelMeasure(scene, object.worldFromObject);
       }
 
-      if (object.kind == ShapeKind::Sphere) {
+      if (object.kind == ShapeKind::Curve && !object.moves()) placeCurve(object);
+      if (object.kind != ShapeKind::Mesh) {
         if (object.material < 0) objNode.fail("missing required key \"material\"");
       } else {
         PolygonMesh processed;
@@ -635,6 +687,18 @@ class SceneLoader {
         assignMaterials(objNode, *source, meshPath, object, scene);
       }
       scene.objects.push_back(std::move(object));
+    }
+  }
+
+  // A still curve in world space: points by the transform, radii by its mean linear scale (a
+  // non-uniform scale leaves the tube round: Embree's curves have one radius per point).
+  static void placeCurve(Object& object) {
+    const Transform& t = object.worldFromObject;
+    const float scale = float(std::cbrt(std::fabs(t.determinant3x3())));
+    for (size_t i = 0; i + 3 < object.curveControls.size(); i += 4) {
+      float* c = &object.curveControls[i];
+      const Vec3f p = t.applyToPoint(Vec3f(c[0], c[1], c[2]));
+      c[0] = p.x, c[1] = p.y, c[2] = p.z, c[3] *= scale;
     }
   }
 

@@ -137,7 +137,7 @@ struct Light {
   float outerAngle = 45.0f;  // spot: zero outside this half-angle (degrees)
 };
 
-enum class ShapeKind { Mesh, Sphere };
+enum class ShapeKind { Mesh, Sphere, Curve };
 
 struct Object {
   std::string name;
@@ -148,6 +148,9 @@ struct Object {
   int material = -1;  // the object's material (scene index); for meshes also in triangleMaterials
   // Sphere: exact, radius `radius` about the object-space origin, under worldFromObject.
   float radius = 1.0f;
+  // Curve: a round tube along a piecewise cubic, as Bézier control points (x, y, z, radius), four
+  // floats each, 3n + 1 of them; in world space for a still object, object space for a moving one.
+  std::vector<float> curveControls;
   // The placement at time 0 (the loader bakes it into a still mesh), and over time.
   Transform worldFromObject;
   Placement placement;
