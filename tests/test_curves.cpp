@@ -3,6 +3,7 @@
 #include "geri/renderer/render.h"
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
+#include "scene_text.h"
 
 #include <doctest/doctest.h>
 
@@ -12,16 +13,8 @@ using namespace geri;
 
 namespace {
 
-Scene load(const std::string& text) { return loadSceneFromText(text, "/tmp/geri-curves/scene.json"); }
-
-std::string loadError(const std::string& text) {
-  try {
-    load(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+Scene load(const std::string& text) { return test::loadText(text); }
+std::string loadError(const std::string& text) { return test::loadTextError(text); }
 
 std::string tubeScene(const std::string& shape, const std::string& extra = "") {
   return R"({"render": {"width": 200, "height": 200, "spp": 64},

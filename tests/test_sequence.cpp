@@ -4,6 +4,7 @@
 #include "geri/renderer/render.h"
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
+#include "scene_text.h"
 #include "scratch_dir.h"
 
 #include <doctest/doctest.h>
@@ -16,16 +17,8 @@ using namespace geri;
 
 namespace {
 
-Scene load(const std::string& text) { return loadSceneFromText(text, "/tmp/geri-sequence-test/scene.json"); }
-
-std::string loadError(const std::string& text) {
-  try {
-    load(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+Scene load(const std::string& text) { return test::loadText(text); }
+std::string loadError(const std::string& text) { return test::loadTextError(text); }
 
 void checkClose(const Vec3f& a, const Vec3f& b, float tolerance = 1e-5f) {
   CHECK(a.x == doctest::Approx(b.x).epsilon(tolerance));

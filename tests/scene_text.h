@@ -1,0 +1,25 @@
+// Scenes written in a test as JSON text: loaded as if from a file in a folder that need not
+// exist (relative paths resolve there), or the message their load fails with.
+#pragma once
+
+#include "geri/core/error.h"
+#include "geri/scene/load_scene.h"
+
+#include <string>
+
+namespace geri::test {
+
+inline const char* kSceneTextPath = "/tmp/geri-test-scenes/scene.json";
+
+inline Scene loadText(const std::string& text) { return loadSceneFromText(text, kSceneTextPath); }
+
+inline std::string loadTextError(const std::string& text) {
+  try {
+    loadText(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace geri::test
