@@ -11,6 +11,7 @@
 
 #include <doctest/doctest.h>
 
+#include "read_mesh_error.h"
 #include "scratch_dir.h"
 
 #include <atomic>
@@ -33,17 +34,7 @@ using geri::test::ScratchDir;
 
 std::string hostile(const std::string& name) { return std::string(GERI_TEST_DATA_DIR) + "/hostile/" + name; }
 
-// readMesh's InputError message, or a marker saying what happened instead.
-std::string readError(const std::string& path) {
-  try {
-    geri::readMesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<not an InputError: ") + e.what() + ">";
-  }
-  return "<no error>";
-}
+std::string readError(const std::string& path) { return geri::test::readMeshError(path); }
 
 void checkMessage(const std::string& message, const std::string& file, std::initializer_list<const char*> parts) {
   INFO("message: " << message);

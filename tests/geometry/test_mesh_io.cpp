@@ -6,6 +6,7 @@
 
 #include <doctest/doctest.h>
 
+#include "../read_mesh_error.h"
 #include "../scratch_dir.h"
 
 #include <algorithm>
@@ -31,17 +32,7 @@ using geri::Vec3f;
 
 using geri::test::ScratchDir;
 
-// The message of the InputError readMesh throws, or a marker saying what happened instead.
-std::string errorOf(const std::string& path) {
-  try {
-    geri::readMesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("<not an InputError: ") + e.what() + ">";
-  }
-  return "<no error>";
-}
+std::string errorOf(const std::string& path) { return geri::test::readMeshError(path); }
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
