@@ -18,6 +18,7 @@ function(geri_cli_render name scene)
 endfunction()
 geri_cli_render(showcase ${CMAKE_SOURCE_DIR}/scenes/showcase.json --resolution 96x54 --spp 2)
 geri_cli_render(cornell ${CMAKE_SOURCE_DIR}/scenes/spheres.json --resolution 64x48 --spp 1 --threads 1)
+geri_cli_render(teapot ${CMAKE_SOURCE_DIR}/scenes/teapot.json --resolution 64x48 --spp 1)
 
 # Bad input: non-zero exit, one message matching the pattern, and no output file.
 function(geri_cli_bad name scene pattern)

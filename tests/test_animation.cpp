@@ -230,7 +230,7 @@ TEST_SUITE("animation") {
   }
 }
 
-#include "geri/animation/cubic_basis.h"
+#include "geri/core/cubic_basis.h"
 
 TEST_SUITE("animation") {
   TEST_CASE("cubic bases: one Bezier segment written as B-spline, Catmull-Rom and Hermite converts back to itself") {

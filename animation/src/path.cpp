@@ -1,6 +1,6 @@
 #include "geri/animation/path.h"
 
-#include "geri/animation/cubic_basis.h"
+#include "geri/core/cubic_basis.h"
 
 #include "geri/core/error.h"
 

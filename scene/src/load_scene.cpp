@@ -1,10 +1,11 @@
 #include "geri/scene/load_scene.h"
 
 #include "geri/core/error.h"
-#include "geri/animation/cubic_basis.h"
+#include "geri/core/cubic_basis.h"
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
+#include "geri/geometry/patches.h"
 #include "geri/geometry/shapes.h"
 #include "gltf_import.h"
 #include "geometry_ops_internal.h"
@@ -553,6 +554,46 @@ class SceneLoader {
       for (double v : c) object.curveControls.push_back(float(v));
   }
 
+  // A patches shape: {"type": "patches", "basis", "points", "patches", "tessellation" or
+  // "edge_length"}, tessellated in object space (patches.h).
+  PolygonMesh readPatches(const Node& shape) {
+    ObjectReader o(shape, {"type", "basis", "points", "patches", "tessellation", "edge_length"});
+    o.finish();
+    PatchSet set;
+    if (auto b = o.optional("basis"))
+      set.basis = b->choice({"bezier", "bspline"}, "patch basis") == "bezier" ? PatchBasis::Bezier : PatchBasis::BSpline;
+    const Node points = o.get("points");
+    points.expectArray();
+    for (size_t i = 0; i < points.size(); ++i) set.points.push_back(points.element(i).vec3());
+    const Node patches = o.get("patches");
+    patches.expectArray();
+    if (patches.size() == 0) patches.fail("expected at least one patch");
+    for (size_t k = 0; k < patches.size(); ++k) {
+      const Node patch = patches.element(k);
+      patch.expectArray();
+      if (patch.size() != 16) patch.fail("a bicubic patch has 16 control point indices, not " + std::to_string(patch.size()));
+      std::array<uint32_t, 16> indices;
+      for (size_t i = 0; i < 16; ++i) {
+        const Node index = patch.element(i);
+        indices[i] = uint32_t(index.integer(0, 1ll << 31));
+        if (indices[i] >= set.points.size())
+          index.fail("control point index " + std::to_string(indices[i]) + " is out of range (there are " +
+                     std::to_string(set.points.size()) + " points, numbered from 0)");
+      }
+      set.patches.push_back(indices);
+    }
+    PatchTessellation tessellation;
+    if (o.has("tessellation") && o.has("edge_length")) shape.fail("give \"tessellation\" or \"edge_length\", not both");
+    if (auto t = o.optional("tessellation")) tessellation.rate = int(t->integer(1, kMaxPatchRate));
+    else if (auto e = o.optional("edge_length")) tessellation.edgeLength = e->number(1e-30, 1e30);
+    else tessellation.rate = 8;
+    try {
+      return tessellatePatches(set, tessellation, file_);
+    } catch (const InputError& e) {
+      shape.fail(e.problem());
+    }
+  }
+
   // "include": a glTF file name, an object {"file", "transform", "camera", "light_scale"}, or an
   // array of either.
   void readIncludes(const Node& node, Scene& scene, bool sceneHasCamera) {
@@ -655,8 +696,11 @@ class SceneLoader {
           source = &shapeMesh;
         } else if (type == "curve") {
           readCurve(shape, object);
+        } else if (type == "patches") {
+          shapeMesh = readPatches(shape);
+          source = &shapeMesh;
         } else {
-          const std::vector<std::string> choices{"sphere", "plane", "box", "curve"};
+          const std::vector<std::string> choices{"sphere", "plane", "box", "curve", "patches"};
           typeNode.fail("unknown shape \"" + type + "\"" + didYouMean(type, choices) + "; expected one of " +
                         joinQuoted(choices));
         }
