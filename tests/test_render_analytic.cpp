@@ -687,3 +687,94 @@ TEST_SUITE("render_analytic") {
     CHECK(worstPenumbra < 0.01);
   }
 }
+
+TEST_SUITE("render_analytic") {
+  TEST_CASE("area lights are seen by the camera and in mirrors, from their emitting side only") {
+    // Camera at z = 5 looking at the origin, fov_y 30°, 100 × 100: a length x at depth D spans
+    // x·50 / (D·tan 15°) pixels.
+    const double L = 3, pixelsPerUnitAt1 = 50 / std::tan(15 * M_PI / 180);
+    const Vec3f background(0.1f, 0.2f, 0.3f);
+    auto base = [&] {
+      Scene s;
+      s.render.width = s.render.height = 100;
+      s.render.spp = 16;
+      s.camera.position = {0, 0, 5};
+      s.camera.lookAt = {0, 0, 0};
+      s.camera.fovY = 30;
+      s.background = background;
+      s.ambient = Vec3f(0.0f);
+      return s;
+    };
+    // The light's area in pixels, from the pixels' share of L over the background.
+    auto coveredPixels = [&](const Image& image) {
+      double sum = 0;
+      for (int y = 0; y < 100; ++y)
+        for (int x = 0; x < 100; ++x) sum += (image.at(x, y, 0) - background.x) / (L - background.x);
+      return sum;
+    };
+    Light quad;
+    quad.type = LightType::Quad;
+    quad.corner = {-0.5f, -0.5f, 0};
+    quad.edge1 = {1, 0, 0};
+    quad.edge2 = {0, 1, 0};  // emits towards +z, the camera
+    quad.intensity = Vec3f(float(L));
+
+    Scene s = base();
+    s.lights = {quad};
+    Image image = render(s);
+    CHECK(image.at(50, 50, 0) == doctest::Approx(L));
+    CHECK(image.at(50, 50, 3) == 1.0f);  // the light covers its pixels
+    CHECK(image.at(5, 5, 2) == doctest::Approx(background.z));
+    const double side = 1.0 / 5 * pixelsPerUnitAt1;
+    CHECK(coveredPixels(image) == doctest::Approx(side * side).epsilon(0.01));
+
+    // From behind, a quad light is not there.
+    std::swap(s.lights[0].edge1, s.lights[0].edge2);
+    image = render(s);
+    CHECK(std::fabs(coveredPixels(image)) < 1e-3);
+
+    // A sphere light: a disc of angular radius asin(r / D).
+    Light sphere;
+    sphere.type = LightType::Sphere;
+    sphere.position = {0, 0, 0};
+    sphere.radius = 0.5f;
+    sphere.intensity = Vec3f(float(L));
+    s.lights = {sphere};
+    image = render(s);
+    const double rho = std::tan(std::asin(0.5 / 5)) * pixelsPerUnitAt1;
+    CHECK(coveredPixels(image) == doctest::Approx(M_PI * rho * rho).epsilon(0.01));
+
+    // An object in front hides it.
+    Material black;
+    black.kd = black.ka = Vec3f(0.0f);
+    s.materials = {black};
+    Object box;
+    box.mesh = toTriangleMesh(makeBox(Vec3f(0.2f)));
+    for (Vec3f& p : box.mesh.positions) p.z += 2;
+    box.mesh.triangleMaterials.assign(box.mesh.triangleCount(), 0);
+    box.material = 0;
+    s.objects = {box};
+    image = render(s);
+    CHECK(image.at(50, 50, 0) == 0.0f);
+
+    // A half-silvered mirror at z = 0 sees a large quad light behind the camera: 0.5·L.
+    Scene m = base();
+    Material mirror;
+    mirror.kd = mirror.ka = mirror.ks = Vec3f(0.0f);
+    mirror.reflectivity = Vec3f(0.5f);
+    m.materials = {mirror};
+    Object plane;
+    plane.mesh.positions = {{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}};
+    plane.mesh.triangles = {0, 1, 2, 0, 2, 3};
+    plane.mesh.triangleMaterials = {0, 0};
+    plane.material = 0;
+    m.objects = {plane};
+    Light behind = quad;
+    behind.corner = {-10, -10, 10};
+    behind.edge1 = {0, 20, 0};
+    behind.edge2 = {20, 0, 0};  // emits towards −z, the mirror
+    m.lights = {behind};
+    image = render(m);
+    CHECK(image.at(50, 50, 0) == doctest::Approx(0.5 * L));
+  }
+}

@@ -304,6 +304,7 @@ class TileRenderer {
         shadowRays_(shadowRays),
         textures_(textures) {
     for (const Material& m : state.materials) anyTransmits_ = anyTransmits_ || m.transmits();
+    for (const Light& l : state.lights) anyAreaLight_ = anyAreaLight_ || l.isArea();
     // Each frame its own noise (frame 0 keeps the scene's seed), the same however it is reached.
     seed_ = scene.render.seed + uint64_t(frame) * 0x9e3779b97f4a7c15ull;
     const RenderSettings& rs = scene.render;
@@ -380,6 +381,13 @@ class TileRenderer {
       RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity(), context.time);
       rtcIntersect1(embree_.handle(), &context.rtc, &rh);
 
+      // An area light in front of the surface (or the background) is what the sample sees: its
+      // radiance, covering the pixel; the other channels see past it.
+      if (Vec3f emitted; seesAreaLight(origin, direction, rh, emitted)) {
+        colour += emitted;
+        coverage += 1.0f;
+        continue;
+      }
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         colour += scene_.background;
         continue;
@@ -583,6 +591,7 @@ class TileRenderer {
     auto trace = [&](const Vec3f& origin, const Vec3f& d, uint32_t branch) -> Vec3f {
       RTCRayHit rh = makeRay(origin, d, std::numeric_limits<float>::infinity(), context.time);
       rtcIntersect1(embree_.handle(), &context.rtc, &rh);
+      if (Vec3f emitted; seesAreaLight(origin, d, rh, emitted)) return emitted;
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return scene_.background;
       SurfaceHit next = surfaceAt(embree_, rh, origin, d, context.time);
       const uint32_t key = uint32_t(detail::mixBits((uint64_t(sampleKey) << 2) | branch));
@@ -628,6 +637,20 @@ class TileRenderer {
     return radiance;
   }
 
+  // Whether the ray (traced into `rh`) sees an area light before the surface it hit, and that
+  // light's radiance L_e in `emitted`.
+  bool seesAreaLight(const Vec3f& origin, const Vec3f& direction, const RTCRayHit& rh, Vec3f& emitted) const {
+    if (!anyAreaLight_) return false;
+    float nearest = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
+    const Light* seen = nullptr;
+    for (const Light& light : state_.lights) {
+      const float t = areaLightDistance(light, origin, direction, nearest);
+      if (t < nearest) nearest = t, seen = &light;
+    }
+    if (seen) emitted = seen->intensity;
+    return seen != nullptr;
+  }
+
   // The fraction of light that reaches `origin` from `distance` along the unit `direction`: 0 or 1
   // past opaque surfaces; through transmitting ones, the product over the surfaces crossed of
   // (1 − opacity) + opacity·transparency — attenuated, not refracted (Whitted's shadow rays).
@@ -669,6 +692,7 @@ class TileRenderer {
   std::atomic<size_t>& shadowRays_;
   const TextureSampler* textures_;
   bool anyTransmits_ = false;  // some material lets shadow rays through
+  bool anyAreaLight_ = false;  // some light is a quad or a sphere, which rays can see
   uint64_t seed_ = 0;
   bool motionBlur_ = false, cameraMoves_ = false;
   double shutterOpenSeconds_ = 0, shutterSeconds_ = 0;

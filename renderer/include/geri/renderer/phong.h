@@ -7,6 +7,7 @@
 #include "geri/scene/scene.h"
 
 #include <cmath>
+#include <limits>
 
 namespace geri {
 
@@ -87,6 +88,35 @@ inline LightSample sampleAreaLight(const Light& light, const Vec3f& p, float u, 
   s.distance = b - std::sqrt(std::fmax(0.0f, disc));
   s.intensity = light.intensity * (2.0f * float(M_PI) * (1.0f - cosMax));
   return s;
+}
+
+// Where a ray from `origin` along the unit `direction` meets an area light's emitting surface
+// nearer than `tMax`: the distance, or infinity where it does not. A quad is seen from the side
+// it emits to (from behind it is not there: lights are not geometry and block nothing); a sphere
+// light from outside.
+inline float areaLightDistance(const Light& light, const Vec3f& origin, const Vec3f& direction, float tMax) {
+  constexpr float kMiss = std::numeric_limits<float>::infinity();
+  if (light.type == LightType::Quad) {
+    const Vec3f n = cross(light.edge1, light.edge2);
+    const float facing = dot(direction, n);
+    if (!(facing < 0)) return kMiss;
+    const float t = dot(light.corner - origin, n) / facing;
+    if (!(t > 0 && t < tMax)) return kMiss;
+    // q = s·edge1 + t·edge2: s = ((q × edge2)·n)/|n|², t = ((edge1 × q)·n)/|n|².
+    const Vec3f q = origin + t * direction - light.corner;
+    const float n2 = dot(n, n);
+    const float a = dot(cross(q, light.edge2), n) / n2, b = dot(cross(light.edge1, q), n) / n2;
+    return a >= 0 && a <= 1 && b >= 0 && b <= 1 ? t : kMiss;
+  }
+  if (light.type != LightType::Sphere) return kMiss;
+  const Vec3f toCentre = light.position - origin;
+  const float b = dot(direction, toCentre), c = dot(toCentre, toCentre) - light.radius * light.radius;
+  if (!(c > 0)) return kMiss;  // inside
+  const float disc = b * b - c;
+  if (!(disc >= 0) || b <= 0) return kMiss;
+  // The nearer root in the cancellation-free form c / (b + √disc).
+  const float t = c / (b + std::sqrt(disc));
+  return t > 0 && t < tMax ? t : kMiss;
 }
 
 // K_D·max(N·L, 0) + K_S·max(V·R, 0)^n for unit N, L (to the light) and V (to the viewer),
