@@ -778,3 +778,73 @@ TEST_SUITE("render_analytic") {
     CHECK(image.at(50, 50, 0) == doctest::Approx(0.5 * L));
   }
 }
+
+TEST_SUITE("render_analytic") {
+  TEST_CASE("an emissive object lit as an \"object\" light gives the irradiance of its closed form") {
+    // The floor point below an emitter at height H, seen by the centre pixel: Phong's diffuse term
+    // is kd·E with E = ∫ L cos θ cos θ' / r² dA = π·L·F. A square of side w centred above the
+    // point: four corner rectangles, each F = (1/2π)[X/√(1+X²)·atan(Y/√(1+X²)) + Y/√(1+Y²)·atan(X/√(1+Y²))]
+    // with X = Y = (w/2)/H. A sphere of radius r whose centre is d above: E = π·L·(r/d)².
+    const double L = 2, kd = 0.5, H = 1.5, w = 1, r = 0.3;
+    auto base = [&] {
+      Scene s;
+      s.render.width = s.render.height = 101;
+      s.render.spp = 16;
+      s.render.lightSamples = 64;
+      s.camera.position = {0, 0.8f, 2.5f};
+      s.camera.lookAt = {0, 0, 0};
+      s.camera.fovY = 20;
+      s.ambient = Vec3f(0.0f);
+      Material floor, glow;
+      floor.kd = Vec3f(float(kd));
+      floor.ka = floor.ks = Vec3f(0.0f);
+      glow.kd = glow.ka = glow.ks = Vec3f(0.0f);
+      glow.emission = Vec3f(float(L));
+      s.materials = {floor, glow};
+      Object ground;
+      ground.name = "floor";
+      ground.mesh = toTriangleMesh(makePlane(40));
+      ground.mesh.triangleMaterials.assign(ground.mesh.triangleCount(), 0);
+      ground.material = 0;
+      s.objects.push_back(std::move(ground));
+      Light light;
+      light.type = LightType::Object;
+      light.object = 1;
+      s.lights = {light};
+      return s;
+    };
+
+    Scene square = base();
+    Object panel;
+    panel.name = "panel";
+    const float h = float(w / 2);
+    panel.mesh.positions = {{-h, float(H), -h}, {h, float(H), -h}, {h, float(H), h}, {-h, float(H), h}};
+    panel.mesh.triangles = {0, 1, 2, 0, 2, 3};
+    panel.mesh.triangleMaterials = {1, 1};
+    panel.material = 1;
+    square.objects.push_back(panel);
+    const double X = (w / 2) / H;
+    const double corner = (X / std::sqrt(1 + X * X) * std::atan(X / std::sqrt(1 + X * X))) * 2 / (2 * M_PI);
+    const double expectedSquare = kd * M_PI * L * 4 * corner;
+    const double gotSquare = render(square).at(50, 50, 0);
+    MESSAGE("square emitter: " << gotSquare << " against " << expectedSquare);
+    CHECK(gotSquare == doctest::Approx(expectedSquare).epsilon(0.005));
+
+    Scene ball = base();
+    Object bulb;
+    bulb.name = "bulb";
+    bulb.kind = ShapeKind::Sphere;
+    bulb.radius = float(r);
+    bulb.material = 1;
+    bulb.worldFromObject = Transform::translate(Vec3f(0, float(H), 0));
+    ball.objects.push_back(bulb);
+    const double expectedBall = kd * M_PI * L * (r / H) * (r / H);
+    const double gotBall = render(ball).at(50, 50, 0);
+    MESSAGE("sphere emitter: " << gotBall << " against " << expectedBall);
+    CHECK(gotBall == doctest::Approx(expectedBall).epsilon(0.005));
+
+    // Without the light entry the emitter only shows itself: the floor stays dark.
+    square.lights.clear();
+    CHECK(render(square).at(50, 50, 0) == 0.0f);
+  }
+}

@@ -260,6 +260,29 @@ TEST_SUITE("scene_loader") {
     CHECK(loadError(R"({"objects": [], "render": {"light_samples": 0}})").find("render.light_samples: value 0 is out of range") != std::string::npos);
   }
 
+  TEST_CASE("object lights name an emissive mesh or sphere") {
+    const std::string materials = R"("materials": {"glow": {"emission": [1, 1, 1]}, "dull": {"kd": [1, 1, 1]}})";
+    const Scene s = loadSceneFromText("{" + materials + R"(, "lights": [{"type": "object", "object": "bulb"}],
+        "objects": [{"name": "floor", "material": "dull", "shape": {"type": "plane"}},
+                    {"name": "bulb", "material": "glow", "shape": {"type": "sphere", "radius": 0.1}}]})",
+                                        (scratch() / "scene.json").string());
+    REQUIRE(s.lights.size() == 1);
+    CHECK(s.lights[0].type == LightType::Object);
+    CHECK(s.lights[0].object == 1);
+    CHECK(loadError("{" + materials + R"(, "lights": [{"type": "object", "object": "blub"}],
+        "objects": [{"name": "bulb", "material": "glow", "shape": {"type": "sphere"}}]})")
+              .find("lights[0].object: no object is named \"blub\" (did you mean \"bulb\"?)") != std::string::npos);
+    CHECK(loadError("{" + materials + R"(, "lights": [{"type": "object", "object": "floor"}],
+        "objects": [{"name": "floor", "material": "dull", "shape": {"type": "plane"}}]})")
+              .find("lights[0].object: object \"floor\" emits nothing; give its material an \"emission\"") != std::string::npos);
+    CHECK(loadError("{" + materials + R"(, "lights": [{"type": "object", "object": "wire"}],
+        "objects": [{"name": "wire", "material": "glow", "shape": {"type": "curve", "points": [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]}}]})")
+              .find("object \"wire\" is a curve; only meshes and spheres can be lights") != std::string::npos);
+    CHECK(loadError("{" + materials + R"(, "lights": [{"type": "object", "object": "bulb", "animation": {}}],
+        "objects": [{"name": "bulb", "material": "glow", "shape": {"type": "sphere"}}]})")
+              .find("lights[0].animation: unknown key \"animation\"") != std::string::npos);
+  }
+
   TEST_CASE("thin-lens camera keys") {
     const Scene s = loadSceneFromText(R"({"camera": {"aperture_radius": 0.05, "focus_distance": 7.5}, "objects": []})",
                                       (scratch() / "scene.json").string());

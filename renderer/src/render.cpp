@@ -1,6 +1,7 @@
 #include "geri/renderer/render.h"
 
 #include "embree_scene.h"
+#include "object_light.h"
 #include "geri/core/error.h"
 #include "geri/renderer/camera.h"
 #include "geri/renderer/phong.h"
@@ -304,7 +305,11 @@ class TileRenderer {
         shadowRays_(shadowRays),
         textures_(textures) {
     for (const Material& m : state.materials) anyTransmits_ = anyTransmits_ || m.transmits();
-    for (const Light& l : state.lights) anyAreaLight_ = anyAreaLight_ || l.isArea();
+    for (const Light& l : state.lights) {
+      anyAreaLight_ = anyAreaLight_ || l.isArea();
+      objectLights_.emplace_back();
+      if (l.type == LightType::Object) objectLights_.back().emplace(scene, state, l);
+    }
     // Each frame its own noise (frame 0 keeps the scene's seed), the same however it is reached.
     seed_ = scene.render.seed + uint64_t(frame) * 0x9e3779b97f4a7c15ull;
     const RenderSettings& rs = scene.render;
@@ -612,9 +617,17 @@ class TileRenderer {
                    TraceContext& context, size_t& shadowRays) const {
     Vec3f radiance = phongEmissionAmbient(material, scene_.ambient);
     const Vec3f shadowOrigin = offsetRayOrigin(hit.position, hit.geometricNormal);
-    auto lit = [&](const LightSample& ls) {
+    auto lit = [&](const LightSample& ls, bool onGeometry = false) {
       const Vec3f direct = phongDirect(material, hit.shadingNormal, ls.toLight, toViewer, ls.intensity);
       if (!(direct.x > 0 || direct.y > 0 || direct.z > 0)) return Vec3f(0.0f);
+      if (onGeometry) {
+        // The sampled point lies on a surface of the scene: aim from the offset origin at it and
+        // stop short by more than the offsets and the intersection's rounding.
+        const Vec3f toPoint = hit.position + ls.toLight * ls.distance - shadowOrigin;
+        const float distance = length(toPoint);
+        if (!(distance > 0)) return Vec3f(0.0f);
+        return direct * lightTransmittance(shadowOrigin, toPoint / distance, distance * (1.0f - 1e-4f), context, shadowRays);
+      }
       // Stop just short of the light so a light placed on a surface is not shadowed by it.
       const float distance = std::isinf(ls.distance) ? ls.distance : ls.distance * (1.0f - 1e-5f);
       return direct * lightTransmittance(shadowOrigin, ls.toLight, distance, context, shadowRays);
@@ -630,7 +643,8 @@ class TileRenderer {
       Vec3f sum(0.0f);
       for (uint32_t k = 0; k < lightGrid_.count; ++k) {
         const Vec2f u = detail::cmjSample(k, lightGrid_, pattern);
-        sum += lit(sampleAreaLight(light, hit.position, u.x, u.y));
+        sum += light.type == LightType::Object ? lit(objectLights_[l]->sample(hit.position, u.x, u.y), true)
+                                                : lit(sampleAreaLight(light, hit.position, u.x, u.y));
       }
       radiance += sum * (1.0f / float(lightGrid_.count));
     }
@@ -693,6 +707,7 @@ class TileRenderer {
   const TextureSampler* textures_;
   bool anyTransmits_ = false;  // some material lets shadow rays through
   bool anyAreaLight_ = false;  // some light is a quad or a sphere, which rays can see
+  std::vector<std::optional<detail::ObjectLight>> objectLights_;  // per light: the emitter of an "object" light
   uint64_t seed_ = 0;
   bool motionBlur_ = false, cameraMoves_ = false;
   double shutterOpenSeconds_ = 0, shutterSeconds_ = 0;

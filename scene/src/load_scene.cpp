@@ -92,6 +92,7 @@ class SceneLoader {
     // Objects come from "objects", from glTF includes, or both.
     if (top.has("objects") || !top.has("include")) readObjects(top.get("objects"), scene);
     if (auto i = top.optional("include")) readIncludes(*i, scene, top.has("camera"));
+    checkObjectLights(scene);
     checkAttributeAovs(scene);
     checkVisualizations(scene);
     if (scene.render.output.empty()) scene.render.output = resolve(fs::path(file_).stem().string() + ".exr");
@@ -99,6 +100,26 @@ class SceneLoader {
   }
 
  private:
+  // An "object" light names a mesh or sphere object whose materials emit.
+  void checkObjectLights(Scene& scene) const {
+    for (const auto& [lightIndex, node] : objectLights_) {
+      const std::string name = node.nonEmptyString();
+      auto it = std::find_if(scene.objects.begin(), scene.objects.end(), [&](const Object& o) { return o.name == name; });
+      if (it == scene.objects.end()) {
+        std::vector<std::string> names;
+        for (const Object& o : scene.objects) names.push_back(o.name);
+        node.fail("no object is named \"" + name + "\"" + didYouMean(name, names));
+      }
+      if (it->kind == ShapeKind::Curve) node.fail("object \"" + name + "\" is a curve; only meshes and spheres can be lights");
+      bool emits = false;
+      auto emitting = [&](int m) { const Vec3f& e = scene.materials[size_t(m)].emission; return e.x > 0 || e.y > 0 || e.z > 0; };
+      if (it->kind == ShapeKind::Sphere) emits = emitting(it->material);
+      for (int32_t m : it->mesh.triangleMaterials) emits = emits || emitting(m);
+      if (!emits) node.fail("object \"" + name + "\" emits nothing; give its material an \"emission\" to make it a light");
+      scene.lights[lightIndex].object = int(it - scene.objects.begin());
+    }
+  }
+
   // Every attribute AOV must exist on some mesh, with one component count.
   void checkAttributeAovs(const Scene& scene) const {
     for (const auto& [name, node] : attributeAovs_) {
@@ -414,8 +435,14 @@ class SceneLoader {
         light.radius = float(o.get("radius").number());
         if (!(light.radius > 0)) l.member("radius").fail("expected a radius > 0");
         light.intensity = o.get("intensity").colour();
+      } else if (type == "object") {
+        // Resolved once the objects are read (checkObjectLights).
+        ObjectReader o(l, {"type", "object"});
+        o.finish();
+        light.type = LightType::Object;
+        objectLights_.emplace_back(scene.lights.size(), o.get("object"));
       } else {
-        const std::vector<std::string> choices{"point", "directional", "spot", "quad", "sphere"};
+        const std::vector<std::string> choices{"point", "directional", "spot", "quad", "sphere", "object"};
         typeNode.fail("unknown light type \"" + type + "\"" + didYouMean(type, choices) + "; expected one of " +
                       joinQuoted(choices));
       }
@@ -823,6 +850,7 @@ class SceneLoader {
   std::map<std::string, int> meshMaterialIndex_;  // "mesh path#material" → index of its scene copy
   std::map<std::string, std::unique_ptr<PolygonMesh>> meshCache_;
   std::vector<std::pair<std::string, Node>> attributeAovs_;  // AOVs naming mesh attributes, where they were written
+  std::vector<std::pair<size_t, Node>> objectLights_;  // "object" lights (index in Scene::lights) and their object names
   std::vector<std::pair<int, Node>> visualizeNodes_;         // false-colour materials, where they were written
   std::set<int> explicitRange_;                               // ... of those, the ones with a "range"
 };

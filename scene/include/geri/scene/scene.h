@@ -117,7 +117,7 @@ struct Material {
   bool transmits() const { return transparency.x > 0 || transparency.y > 0 || transparency.z > 0 || opacity < 1; }
 };
 
-enum class LightType { Point, Directional, Spot, Quad, Sphere };
+enum class LightType { Point, Directional, Spot, Quad, Sphere, Object };
 
 // Point, directional and spot lights deliver `intensity` (at unit distance, with inverse-square
 // falloff, for point and spot). Area lights (quad, sphere) emit radiance `intensity` from their
@@ -132,7 +132,10 @@ struct Light {
   // edge1 × edge2 points to. Sphere: radius.
   Vec3f corner{0.0f}, edge1{1, 0, 0}, edge2{0, 0, 1};
   float radius = 1.0f;
-  bool isArea() const { return type == LightType::Quad || type == LightType::Sphere; }
+  // Object: an emissive mesh or sphere of the scene lights the others with its materials'
+  // emission as radiance (the object's index in Scene::objects).
+  int object = -1;
+  bool isArea() const { return type == LightType::Quad || type == LightType::Sphere || type == LightType::Object; }
   float innerAngle = 30.0f;  // spot: full intensity within this half-angle (degrees)
   float outerAngle = 45.0f;  // spot: zero outside this half-angle (degrees)
 };
