@@ -185,6 +185,20 @@ TEST_CASE("spacetime motion: ends at rest, straight without gravity, arcs with i
   CHECK(std::fabs(at(1, 1.0).y) < 1e-4f);
 }
 
+TEST_CASE("a quad light moves by its centre, its edges as they are") {
+  const Scene scene = load(R"({
+    "lights": [{"type": "quad", "corner": [-1, 4, -0.5], "edge1": [2, 0, 0], "edge2": [0, 0, 1], "intensity": [3, 3, 3],
+                "animation": {"position": {"keys": [[0, [0, 4, 0]], [2, [4, 2, 0]]]}}}],
+    "objects": []})");
+  const Light at1 = frameState(scene, 1.0).lights[0];
+  checkClose(at1.corner, {1, 3, -0.5f});  // centre (2, 3, 0) minus half of each edge
+  checkClose(at1.edge1, {2, 0, 0});
+  checkClose(at1.edge2, {0, 0, 1});
+  CHECK(loadError(R"({"lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": [1, 1, 1],
+                                  "animation": {"position": {"keys": [[0, [0, 0, 0]]]}}}], "objects": []})")
+            .find("only point, spot, sphere and quad lights have an animated \"position\"") != std::string::npos);
+}
+
 TEST_CASE("animation errors name the key and what is expected") {
   auto object = [](const std::string& animation) {
     return R"({"materials": {"m": {}}, "objects": [{"name": "a", "shape": {"type": "box"}, "material": "m", "animation": )" +

@@ -338,10 +338,12 @@ LightMotion readLightAnimation(const Node& node, const Light& still) {
   ObjectReader o(node, {"position", "direction", "intensity"});
   o.finish();
   LightMotion m;
-  const bool positioned = still.type == LightType::Point || still.type == LightType::Spot || still.type == LightType::Sphere;
+  // A quad light's "position" is its centre: it moves with its edges as they are.
+  const bool positioned = still.type == LightType::Point || still.type == LightType::Spot ||
+                          still.type == LightType::Sphere || still.type == LightType::Quad;
   const bool directed = still.type == LightType::Directional || still.type == LightType::Spot;
   if (auto v = o.optional("position")) {
-    if (!positioned) v->fail("only point, spot and sphere lights have an animated \"position\"");
+    if (!positioned) v->fail("only point, spot, sphere and quad lights have an animated \"position\"");
     m.position = readTrack<3>(*v, "position");
   }
   if (auto v = o.optional("direction")) {

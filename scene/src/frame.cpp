@@ -64,7 +64,10 @@ FrameState frameState(const Scene& scene, double t) {
       const Vec3f d = world.applyToVector(Vec3f(0, 0, -1));
       if (length(d) > 0) light.direction = normalize(d);
     }
-    if (m.position) light.position = toVec3f(m.position->evaluate(t));
+    if (m.position) {
+      light.position = toVec3f(m.position->evaluate(t));
+      if (light.type == LightType::Quad) light.corner = light.position - 0.5f * (light.edge1 + light.edge2);
+    }
     if (m.direction) {
       const Vec3f d = toVec3f(m.direction->evaluate(t));
       if (length(d) > 0) light.direction = normalize(d);
