@@ -360,6 +360,16 @@ PolygonMesh tessellatePatches(const PatchSet& set, const PatchTessellation& tess
     for (int s = 0; s < 4; ++s) sides[s] = curves.samples(BoundaryCurves::canonical(side(grids[k], s)), rates[k][s], mesh);
     PatchTessellator(grids[k], uint32_t(k), mesh, facePatch).tessellate(rates[k][4], rates[k][5], sides);
   }
+  // Points of patches (or parts) with no area belong to no face: drop them.
+  std::vector<uint32_t> newIndex(mesh.positions.size(), UINT32_MAX);
+  std::vector<Vec3f> used;
+  for (uint32_t& v : mesh.faceIndices) {
+    if (newIndex[v] == UINT32_MAX) newIndex[v] = uint32_t(used.size()), used.push_back(mesh.positions[v]);
+    v = newIndex[v];
+  }
+  mesh.positions = std::move(used);
+  if (mesh.faceCount() == 0)
+    throw InputError(SourceLocation{source, 0, 0, "patches"}, "the patches have no area: every face would be degenerate");
   return mesh;
 }
 

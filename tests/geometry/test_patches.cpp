@@ -10,6 +10,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -305,6 +306,19 @@ TEST_SUITE("patches") {
       message = e.what();
     }
     CHECK(message.find("teapot.json: tessellation: tessellating 32 patches would make about 67") != std::string::npos);
+  }
+
+  TEST_CASE("a patch collapsed to a point has no faces and is refused; parts without area leave no vertices") {
+    PatchSet point;
+    point.points = {Vec3f(1, 2, 3)};
+    point.patches = {std::array<uint32_t, 16>{}};
+    CHECK_THROWS_WITH_AS(tessellatePatches(point, {4, 0}, "p.json"),
+                         "p.json: patches: the patches have no area: every face would be degenerate", InputError);
+    // The teapot's poles: every vertex is used by some face.
+    const PolygonMesh m = tessellatePatches(teapot(), {6, 0}, "teapot");
+    std::vector<bool> used(m.positions.size(), false);
+    for (uint32_t v : m.faceIndices) used[v] = true;
+    CHECK(std::count(used.begin(), used.end(), false) == 0);
   }
 
   TEST_CASE("patch shapes in a scene, and their errors") {
