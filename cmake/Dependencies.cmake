@@ -37,3 +37,7 @@ if(NOT TARGET OpenSubdiv::osdCPU)
     IMPORTED_LOCATION "${OPENSUBDIV_CPU_LIBRARY}"
     INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
 endif()
+
+# xxHash (libxxhash-dev): no CMake config, a pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)

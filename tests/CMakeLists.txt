@@ -17,6 +17,7 @@ add_executable(geri_tests
   test_render_limits.cpp
   test_hostile_input.cpp
   test_curves.cpp
+  test_geometry_cache.cpp
   geometry/test_mesh_io.cpp
   geometry/test_halfedge_mesh.cpp
   geometry/test_mesh_write.cpp
@@ -31,12 +32,12 @@ add_executable(geri_tests
   compare/test_flip.cpp
 )
 target_link_libraries(geri_tests PRIVATE geri_renderer geri_imageio geri_compare geri_animation doctest::doctest OpenImageIO::OpenImageIO)
-target_include_directories(geri_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src)
+target_include_directories(geri_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/scene/src)
 target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 geri_target_defaults(geri_tests)
 
-foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf render_limits hostile_input curves)
+foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf render_limits hostile_input curves geometry_cache)
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()

@@ -21,9 +21,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A temporary name beside `path` that keeps its extension (OpenImageIO picks the format by it).
+// This machine's name up to its first dot, as it goes into temporary names.
+std::string shortHostName() {
+  char host[256] = "";
+  if (::gethostname(host, sizeof host - 1) != 0) return "";
+  std::string name = host;
+  return name.substr(0, name.find('.'));
+}
+
+// A temporary name beside `path` that keeps its extension (OpenImageIO picks the format by it):
+// ".<stem>.tmp<pid>@<host><ext>". The host tells which machine may judge whether the writer
+// still runs, when several write into one shared folder.
 fs::path temporaryBeside(const fs::path& path) {
-  fs::path tmp = path.parent_path() / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()));
+  const std::string host = shortHostName();
+  fs::path tmp = path.parent_path() /
+                 ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + (host.empty() ? "" : "@" + host));
   tmp += path.extension();
   return tmp;
 }
@@ -96,10 +108,11 @@ void writeExr(const Image& image, const std::string& path, ExrPixelType pixelTyp
   });
 }
 
-void removeStaleTemporaries(const std::string& path) {
+std::vector<ImageTemporary> imageTemporaries(const std::string& path) {
   const fs::path target(path);
-  // The names temporaryBeside() gives: ".<stem>.tmp<pid><ext>".
+  // The names temporaryBeside() gives: ".<stem>.tmp<pid>@<host><ext>", or ".<stem>.tmp<pid><ext>".
   const std::string prefix = "." + target.stem().string() + ".tmp", extension = target.extension().string();
+  std::vector<ImageTemporary> found;
   std::error_code ec;
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
@@ -107,10 +120,25 @@ void removeStaleTemporaries(const std::string& path) {
     if (name.size() <= prefix.size() + extension.size() || name.compare(0, prefix.size(), prefix) != 0 ||
         name.compare(name.size() - extension.size(), extension.size(), extension) != 0)
       continue;
-    const std::string pid = name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+    const std::string writer = name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+    const size_t at = writer.find('@');
+    const std::string pid = writer.substr(0, at);
     if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
-    if (::kill(pid_t(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
-    fs::remove(it->path(), ec);
+    const std::string host = at == std::string::npos ? "" : writer.substr(at + 1);
+    if (at != std::string::npos && (host.empty() || host.find_first_of("@/.") != std::string::npos)) continue;
+    found.push_back({it->path().string(), std::stol(pid), host});
+  }
+  std::sort(found.begin(), found.end(), [](const ImageTemporary& a, const ImageTemporary& b) { return a.path < b.path; });
+  return found;
+}
+
+void removeStaleTemporaries(const std::string& path) {
+  const std::string here = shortHostName();
+  for (const ImageTemporary& t : imageTemporaries(path)) {
+    if (!t.host.empty() && t.host != here) continue;  // another machine's process: not ours to judge
+    if (::kill(pid_t(t.pid), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
+    std::error_code ec;
+    fs::remove(t.path, ec);
   }
 }
 

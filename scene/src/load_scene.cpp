@@ -7,6 +7,7 @@
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/shapes.h"
 #include "gltf_import.h"
+#include "geometry_cache.h"
 #include "geometry_ops_internal.h"
 #include "animation_reader.h"
 #include "json_reader.h"
@@ -68,7 +69,8 @@ const std::vector<std::string>& aovChoices() {
 
 class SceneLoader {
  public:
-  SceneLoader(const std::string& text, const std::string& path) : file_(path) {
+  SceneLoader(const std::string& text, const std::string& path, const SceneOptions& options = {})
+      : file_(path), options_(options) {
     doc_ = detail::parseJsonDocument(text, path);
     baseDir_ = fs::path(path).parent_path();
   }
@@ -95,6 +97,19 @@ class SceneLoader {
     checkVisualizations(scene);
     if (scene.render.output.empty()) scene.render.output = resolve(fs::path(file_).stem().string() + ".exr");
     return scene;
+  }
+
+  RenderSettings loadRenderSettings() {
+    RenderSettings render;
+    Node root(doc_, file_, doc_.root, "");
+    if (!doc_.root.is_object()) root.fail("the scene must be a JSON object");
+    ObjectReader top(root, {"version", "render", "camera", "ambient", "background", "materials", "lights", "objects",
+                            "include"});
+    top.finish();
+    if (auto v = top.optional("version")) v->integer(1, 1);
+    if (auto r = top.optional("render")) readRender(*r, render);
+    if (render.output.empty()) render.output = resolve(fs::path(file_).stem().string() + ".exr");
+    return render;
   }
 
  private:
@@ -663,6 +678,7 @@ class SceneLoader {
       }
 
       std::vector<GeometryOp> ops;
+      std::vector<double> cacheContext;  // what the ops read beyond their parameters, for the cache key
       if (auto g = o.optional("geometry")) {
         g->expectArray();
         if (object.kind == ShapeKind::Sphere && g->size() > 0)
@@ -670,8 +686,10 @@ class SceneLoader {
         if (object.kind == ShapeKind::Curve && g->size() > 0) g->fail("a curve takes no geometry operations");
         for (size_t k = 0; k < g->size(); ++k) ops.push_back(detail::readGeometryOp(g->element(k)));
         for (GeometryOp& op : ops)
-          if (auto* d = std::get_if<DisplaceOp>(&op); d && d->options.edgePixels > 0)
+          if (auto* d = std::get_if<DisplaceOp>(&op); d && d->options.edgePixels > 0) {
             d->options.pixelsBetween = pixelMeasure(scene, object.worldFromObject);
+            if (cacheContext.empty()) cacheContext = pixelMeasureInputs(scene, object.worldFromObject);
+          }
       }
 
       if (object.kind == ShapeKind::Curve && !object.moves()) placeCurve(object);
@@ -680,7 +698,8 @@ class SceneLoader {
       } else {
         PolygonMesh processed;
         if (!ops.empty()) {
-          processed = runPipeline(objNode, *source, ops, meshPath.empty() ? file_ : meshPath, object.name, scene);
+          processed = runPipeline(objNode, *source, ops, cacheContext, meshPath.empty() ? file_ : meshPath, object.name,
+                                  scene);
           source = &processed;
         }
         detail::setObjectMesh(object, *source);
@@ -720,9 +739,34 @@ class SceneLoader {
     };
   }
 
-  // The object's geometry ops on its object-space mesh, stage by stage into the scene's report.
+  // What pixelMeasure() reads, in the order it reads it.
+  static std::vector<double> pixelMeasureInputs(const Scene& scene, const Transform& worldFromObject) {
+    const Camera& c = scene.camera;
+    std::vector<double> inputs{c.position.x, c.position.y, c.position.z, c.lookAt.x, c.lookAt.y, c.lookAt.z,
+                               c.fovY,       double(scene.render.height)};
+    inputs.insert(inputs.end(), worldFromObject.rowMajor().begin(), worldFromObject.rowMajor().end());
+    return inputs;
+  }
+
+  // The object's geometry ops on its object-space mesh, stage by stage into the scene's report;
+  // from the geometry cache when it holds the result (the stages then report "cached").
   PolygonMesh runPipeline(const Node& objNode, const PolygonMesh& mesh, const std::vector<GeometryOp>& ops,
-                          const std::string& source, const std::string& objectName, Scene& scene) {
+                          const std::vector<double>& cacheContext, const std::string& source,
+                          const std::string& objectName, Scene& scene) {
+    std::optional<detail::GeometryCacheKey> key;
+    if (!options_.geometryCache.empty()) {
+      key = detail::geometryCacheKey(mesh, ops, cacheContext);
+      std::string warning;
+      if (std::optional<detail::CachedGeometry> hit = detail::readCachedGeometry(options_.geometryCache, *key, &warning)) {
+        for (StageReport r : hit->reports) {
+          r.details = "cached (" + formatSeconds(r.seconds) + " when computed)" + (r.details.empty() ? "" : "; " + r.details);
+          r.seconds = 0;
+          scene.geometryStages.push_back({objectName, r});
+        }
+        return std::move(hit->mesh);
+      }
+      if (!warning.empty()) scene.warnings.push_back(warning);
+    }
     std::vector<StageReport> reports;
     PolygonMesh out;
     try {
@@ -733,7 +777,19 @@ class SceneLoader {
     for (const StageReport& r : reports) scene.geometryStages.push_back({objectName, r});
     if (out.faceCount() == 0) objNode.fail("the geometry operations left no faces");
     if (out.normals.empty()) computeVertexNormals(out);
+    if (key && options_.writeGeometryCache) {
+      std::string warning;
+      detail::CachedGeometry entry{std::move(out), std::move(reports)};
+      if (!detail::writeCachedGeometry(options_.geometryCache, *key, entry, &warning)) scene.warnings.push_back(warning);
+      out = std::move(entry.mesh);
+    }
     return out;
+  }
+
+  static std::string formatSeconds(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3f s", seconds);
+    return text;
   }
 
   // Per-triangle scene materials: the object's own, else those the mesh file brings.
@@ -773,6 +829,7 @@ class SceneLoader {
   }
 
   std::string file_;
+  SceneOptions options_;
   fs::path baseDir_;
   JsonDocument doc_;
   std::map<std::string, int> materialIndex_;      // scene material name → index
@@ -785,8 +842,16 @@ class SceneLoader {
 
 }  // namespace
 
-Scene loadSceneFromText(const std::string& text, const std::string& path) { return SceneLoader(text, path).load(); }
+Scene loadSceneFromText(const std::string& text, const std::string& path, const SceneOptions& options) {
+  return SceneLoader(text, path, options).load();
+}
 
-Scene loadScene(const std::string& path) { return loadSceneFromText(readTextFile(path), path); }
+Scene loadScene(const std::string& path, const SceneOptions& options) {
+  return loadSceneFromText(readTextFile(path), path, options);
+}
+
+RenderSettings loadRenderSettings(const std::string& path) {
+  return SceneLoader(readTextFile(path), path).loadRenderSettings();
+}
 
 }  // namespace geri

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   auto runRender = geri::cli::addRenderCommand(app);
   auto runDiff = geri::cli::addDiffCommand(app);
   auto runMesh = geri::cli::addMeshCommand(app);
+  auto runFarm = geri::cli::addFarmCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
     if (diff) return runDiff();
     if (app.got_subcommand("render")) return runRender();
     if (app.got_subcommand("mesh")) return runMesh();
+    if (app.got_subcommand("farm")) return runFarm();
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "geri: error: out of memory\n");
     return errorStatus;

@@ -7,6 +7,7 @@
 #include "geri/scene/scene.h"
 
 #include <string>
+#include <vector>
 
 namespace geri {
 
@@ -15,9 +16,18 @@ namespace geri {
 // or ids above 2048 exactly). Creates missing parent folders. Throws RuntimeError on failure.
 void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType);
 
-// Every image is written to a hidden temporary beside its path and renamed into place when
-// complete. This removes the temporaries of `path` whose writing process no longer exists
-// (killed by SIGKILL, say); those of running processes stay.
+// Every image is written to a hidden temporary beside its path, ".<stem>.tmp<pid>@<host><ext>",
+// and renamed into place when complete.
+struct ImageTemporary {
+  std::string path;
+  long pid = 0;
+  std::string host;  // the writer's machine (its name up to the first dot); empty in older names
+};
+// The temporaries of `path` there are now: files being written, or left by a writer that died.
+std::vector<ImageTemporary> imageTemporaries(const std::string& path);
+// Removes the temporaries of `path` whose writing process no longer exists (killed by SIGKILL,
+// say); those of running processes stay, and so do those written on other machines (a shared
+// folder), whose processes cannot be seen from here.
 void removeStaleTemporaries(const std::string& path);
 
 // Writes the R, G, B channels of an image whose values are already display-encoded in [0, 1]

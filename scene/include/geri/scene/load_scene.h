@@ -7,12 +7,26 @@
 
 namespace geri {
 
+struct SceneOptions {
+  // A folder where the geometry stage's results are kept between loads (scene/src/
+  // geometry_cache.h): an object whose mesh, ops and parameters were seen before skips its ops.
+  // Empty: no cache.
+  std::string geometryCache;
+  // With a cache: false only reads it (a dry run that should leave no files).
+  bool writeGeometryCache = true;
+};
+
 // Loads and checks the scene at `path`, reads its meshes and runs them through the geometry
 // stage. Throws InputError naming the file, the line and column and the key path of the first
 // problem; unknown keys are errors (with a did-you-mean). Repairs are listed in Scene::warnings.
-Scene loadScene(const std::string& path);
+Scene loadScene(const std::string& path, const SceneOptions& options = {});
 
 // As loadScene, from text in memory; `path` names it in messages and anchors relative paths.
-Scene loadSceneFromText(const std::string& text, const std::string& path);
+Scene loadSceneFromText(const std::string& text, const std::string& path, const SceneOptions& options = {});
+
+// Only the scene's "render" block (the top-level keys checked, the objects neither read nor
+// run through the geometry stage): for tools that need the output names and frames of a
+// sequence at once, such as `geri farm status`.
+RenderSettings loadRenderSettings(const std::string& path);
 
 }  // namespace geri

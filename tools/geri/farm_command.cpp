@@ -1,0 +1,335 @@
+// geri farm: a sequence on a Slurm cluster as a job array of frame chunks, and its progress.
+// Each array task runs `geri render --frames A-B --resume`, so the only contract with the
+// scheduler is a chunk index; docs/farm.md shows the same contract under other schedulers.
+#include "commands.h"
+#include "render_options.h"
+#include "subprocess.h"
+
+#include "geri/core/error.h"
+#include "geri/imageio/image_io.h"
+#include "geri/scene/frame.h"
+#include "geri/scene/load_scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+namespace geri::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FarmArguments {
+  RenderArguments render;
+  int chunk = 8;
+  std::optional<int> cpusPerTask;
+  std::string partition, time, memory, jobName, geri;
+  bool dryRun = false;
+  bool json = false;
+};
+
+// As the shell reads it back: plain when it is made of safe characters, else single-quoted.
+std::string shellQuoted(const std::string& text) {
+  if (!text.empty() && text.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=@%+,-") ==
+                           std::string::npos)
+    return text;
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string absolutePath(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
+
+// The render settings with the command line's changes, their paths absolute (the tasks run
+// elsewhere), checked as `geri render` checks them.
+RenderSettings sequenceSettings(const RenderArguments& args) {
+  RenderSettings render = loadRenderSettings(args.scene);
+  applyOverrides(args, render);
+  checkFramePatterns(render, args.scene);
+  render.output = absolutePath(render.output);
+  if (!render.preview.empty()) render.preview = absolutePath(render.preview);
+  return render;
+}
+
+// The folder beside the outputs that holds the batch script, Slurm's logs and the geometry cache.
+fs::path farmFolder(const RenderSettings& render) { return fs::path(render.output).parent_path() / ".geri-farm"; }
+
+// A job name that is also a safe file name.
+std::string jobNameFor(const FarmArguments& a) {
+  std::string name = a.jobName.empty() ? "geri-" + fs::path(a.render.scene).stem().string() : a.jobName;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return name;
+}
+
+std::string geriExecutable(const FarmArguments& a) {
+  std::error_code ec;
+  const std::string path = a.geri.empty() ? fs::read_symlink("/proc/self/exe", ec).string() : absolutePath(a.geri);
+  if (ec || path.empty()) throw RuntimeError("cannot find the path of the running geri (/proc/self/exe); give --geri PATH");
+  if (!fs::is_regular_file(path, ec) || ::access(path.c_str(), X_OK) != 0)
+    throw InputError({"--geri", 0, 0, ""}, "\"" + path + "\" is not an executable file");
+  return path;
+}
+
+// The options each task passes on to `geri render`, beyond the frames, output and cache.
+std::vector<std::string> passedRenderOptions(const RenderArguments& r, const RenderSettings& render) {
+  std::vector<std::string> out;
+  if (!render.preview.empty()) out.insert(out.end(), {"--preview", render.preview});
+  if (r.spp) out.insert(out.end(), {"--spp", std::to_string(*r.spp)});
+  if (!r.resolution.empty()) out.insert(out.end(), {"--resolution", r.resolution});
+  if (r.seed) out.insert(out.end(), {"--seed", std::to_string(*r.seed)});
+  if (!r.pixelType.empty()) out.insert(out.end(), {"--pixel-type", r.pixelType});
+  if (r.strict) out.push_back("--strict");
+  return out;
+}
+
+struct Chunking {
+  std::vector<int> frames;  // of the sequence, in order
+  int chunk = 1;            // frames per array task
+  size_t count() const { return (frames.size() + size_t(chunk) - 1) / size_t(chunk); }
+  int first(size_t c) const { return frames[c * size_t(chunk)]; }
+  int last(size_t c) const { return frames[std::min(frames.size(), (c + 1) * size_t(chunk)) - 1]; }
+};
+
+std::string batchScript(const FarmArguments& a, const RenderSettings& render, const Chunking& chunks,
+                        const std::string& geri, const std::string& cache, const fs::path& folder,
+                        const std::string& jobName) {
+  const FrameRange& range = render.frames;
+  const std::string allTasks = chunks.count() == 1 ? "0" : "0-" + std::to_string(chunks.count() - 1);
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Written by `geri farm submit` for " << absolutePath(a.render.scene) << ":\n"
+    << "# frames " << chunks.frames.front() << "-" << chunks.frames.back()
+    << (range.step > 1 ? " every " + std::to_string(range.step) + " frames" : "") << " to " << render.output
+    << ",\n# " << chunks.chunk << " frames per array task (" << chunks.count() << " tasks). `geri farm submit` submits\n"
+    << "# only the tasks whose frames are not all rendered; by hand: sbatch --array=" << allTasks << " THIS_FILE\n"
+    << "#SBATCH --job-name=" << jobName << "\n"
+    << "#SBATCH --array=" << allTasks << "\n"
+    << "#SBATCH --output=" << (folder / (jobName + "-%A_%a.log")).string() << "\n"
+    << "#SBATCH --open-mode=append\n";
+  if (a.cpusPerTask) s << "#SBATCH --cpus-per-task=" << *a.cpusPerTask << "\n";
+  if (!a.partition.empty()) s << "#SBATCH --partition=" << a.partition << "\n";
+  if (!a.time.empty()) s << "#SBATCH --time=" << a.time << "\n";
+  if (!a.memory.empty()) s << "#SBATCH --mem=" << a.memory << "\n";
+  s << "set -euo pipefail\n"
+    << "first=" << chunks.frames.front() << " last=" << chunks.frames.back() << " step=" << range.step
+    << " chunk=" << chunks.chunk << " tasks=" << chunks.count() << "\n"
+    << "task=${SLURM_ARRAY_TASK_ID:?run this as a Slurm job array: sbatch --array=" << allTasks << " $0}\n"
+    << "if [ \"$task\" -ge \"$tasks\" ]; then echo \"geri farm: array task $task is past the last chunk ($((tasks - 1)))\" >&2; exit 2; fi\n"
+    << "a=$((first + task * chunk * step))\n"
+    << "b=$((a + (chunk - 1) * step))\n"
+    << "if [ \"$b\" -gt \"$last\" ]; then b=$last; fi\n"
+    << "# As many threads as Slurm gave CPUs; without --cpus-per-task geri takes the CPUs it may run on.\n"
+    << "threads=()\n"
+    << "if [ -n \"${SLURM_CPUS_PER_TASK:-}\" ]; then threads=(--threads \"$SLURM_CPUS_PER_TASK\"); fi\n"
+    << "echo \"geri farm: array task $task of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname): frames $a-$b\"\n"
+    << "exec " << shellQuoted(geri) << " render " << shellQuoted(absolutePath(a.render.scene))
+    << " --frames \"$a-$b\" --frame-step \"$step\" --resume \"${threads[@]}\" \\\n    -o " << shellQuoted(render.output)
+    << " --geometry-cache " << shellQuoted(cache);
+  for (const std::string& option : passedRenderOptions(a.render, render)) s << " " << shellQuoted(option);
+  s << "\n";
+  return s.str();
+}
+
+// Written whole or not at all, as the images are.
+void writeFileAtomically(const fs::path& path, const std::string& text) {
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  if (ec) throw RuntimeError(path.string() + ": cannot create folder " + path.parent_path().string() + ": " + ec.message());
+  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw RuntimeError(path.string() + ": cannot write the file");
+    }
+  }
+  fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                           fs::perms::others_exec, ec);
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RuntimeError(path.string() + ": cannot move the file into place: " + ec.message());
+  }
+}
+
+std::string trimmed(const std::string& text) {
+  const size_t b = text.find_first_not_of(" \n\t"), e = text.find_last_not_of(" \n\t");
+  return b == std::string::npos ? "" : text.substr(b, e - b + 1);
+}
+
+int runSubmit(const FarmArguments& a) {
+  RenderSettings render = sequenceSettings(a.render);
+  const std::string geri = geriExecutable(a);
+  const fs::path folder = farmFolder(render);
+  const std::string cache = absolutePath(geometryCacheFolder(a.render, (folder / "cache").string()));
+
+  // The whole scene once here: its errors stop the submission before anything is queued, and
+  // its geometry stage fills the shared cache, so that every task finds it there.
+  SceneOptions sceneOptions;
+  sceneOptions.geometryCache = cache;
+  sceneOptions.writeGeometryCache = !a.dryRun;
+  const Scene scene = loadScene(a.render.scene, sceneOptions);
+  printLoadReport(scene, a.render.quiet);
+
+  Chunking chunks;
+  chunks.frames = framesOf(render.frames);
+  chunks.chunk = a.chunk;
+  std::vector<int> incomplete, complete;
+  for (size_t c = 0; c < chunks.count(); ++c) {
+    bool done = true;
+    for (size_t i = c * size_t(a.chunk); done && i < std::min(chunks.frames.size(), (c + 1) * size_t(a.chunk)); ++i)
+      done = frameComplete(render, chunks.frames[i]);
+    (done ? complete : incomplete).push_back(int(c));
+  }
+  const std::string jobName = jobNameFor(a);
+  const std::string script = batchScript(a, render, chunks, geri, cache, folder, jobName);
+  const fs::path scriptPath = folder / (jobName + ".sbatch");
+  const std::string array = compactRanges(incomplete, 1, ",");
+  auto chunkFrames = [&](const std::vector<int>& list) {
+    std::vector<int> frames;
+    for (int c : list)
+      for (size_t i = size_t(c) * size_t(a.chunk); i < std::min(chunks.frames.size(), size_t(c + 1) * size_t(a.chunk)); ++i)
+        frames.push_back(chunks.frames[i]);
+    return compactRanges(frames, render.frames.step);
+  };
+  if (!complete.empty() && !incomplete.empty())
+    std::fprintf(stderr, "geri: farm: skipping %zu of %zu chunks, whose frames are all rendered (frames %s)\n",
+                 complete.size(), chunks.count(), chunkFrames(complete).c_str());
+
+  if (a.dryRun) {
+    std::fputs(script.c_str(), stdout);
+    if (incomplete.empty())
+      std::fprintf(stderr, "geri: farm: all %zu frames are rendered; nothing would be submitted\n", chunks.frames.size());
+    else
+      std::fprintf(stderr, "geri: farm: --dry-run: would write %s and run: sbatch --parsable --array=%s %s\n",
+                   scriptPath.c_str(), array.c_str(), scriptPath.c_str());
+    return 0;
+  }
+  if (incomplete.empty()) {
+    std::fprintf(stderr, "geri: farm: all %zu frames of %s are rendered; nothing to submit\n", chunks.frames.size(),
+                 render.output.c_str());
+    return 0;
+  }
+  writeFileAtomically(scriptPath, script);
+  const ProcessResult sbatch = runProcess({"sbatch", "--parsable", "--array=" + array, scriptPath.string()});
+  if (!sbatch.started)
+    throw RuntimeError("cannot run sbatch (" + sbatch.error +
+                       "): is this a Slurm submit host with sbatch on PATH? The batch script is " + scriptPath.string() +
+                       " (--dry-run prints it without submitting)");
+  if (sbatch.exitStatus != 0)
+    throw RuntimeError("sbatch refused the job (exit status " + std::to_string(sbatch.exitStatus) +
+                       "): " + trimmed(sbatch.err + sbatch.out));
+  // --parsable prints "JOBID" or "JOBID;CLUSTER".
+  const std::string job = trimmed(sbatch.out).substr(0, trimmed(sbatch.out).find(';'));
+  if (!a.render.quiet) {
+    std::fprintf(stderr, "geri: farm: submitted job %s (%s): %zu array task%s (%s) for frames %s\n", job.c_str(),
+                 jobName.c_str(), incomplete.size(), incomplete.size() == 1 ? "" : "s", array.c_str(),
+                 chunkFrames(incomplete).c_str());
+    std::fprintf(stderr, "geri: farm: logs in %s/%s-%s_*.log; `geri farm status %s` counts the frames\n",
+                 folder.c_str(), jobName.c_str(), job.c_str(), a.render.scene.c_str());
+  }
+  std::printf("%s\n", job.c_str());
+  return 0;
+}
+
+int runStatus(const FarmArguments& a) {
+  const RenderSettings render = sequenceSettings(a.render);
+  const std::vector<int> frames = framesOf(render.frames);
+  std::vector<int> complete, missing;
+  std::vector<std::pair<int, ImageTemporary>> inFlight;
+  const auto now = fs::file_time_type::clock::now();
+  for (const int k : frames) {
+    if (frameComplete(render, k)) {
+      complete.push_back(k);
+      continue;
+    }
+    std::vector<ImageTemporary> temporaries = imageTemporaries(framePath(render.output, k));
+    if (!render.preview.empty())
+      for (ImageTemporary& t : imageTemporaries(framePath(render.preview, k))) temporaries.push_back(t);
+    if (temporaries.empty()) missing.push_back(k);
+    for (const ImageTemporary& t : temporaries) inFlight.push_back({k, t});
+  }
+  auto age = [&](const std::string& path) {
+    std::error_code ec;
+    const auto written = fs::last_write_time(path, ec);
+    return ec ? -1.0 : std::chrono::duration<double>(now - written).count();
+  };
+  if (a.json) {
+    nlohmann::json j;
+    j["scene"] = absolutePath(a.render.scene);
+    j["output"] = render.output;
+    j["first"] = render.frames.start;
+    j["last"] = frames.back();
+    j["step"] = render.frames.step;
+    j["frames"] = frames.size();
+    j["complete"] = complete.size();
+    j["missing"] = missing;
+    j["missing_ranges"] = compactRanges(missing, render.frames.step);
+    j["in_flight"] = nlohmann::json::array();
+    for (const auto& [k, t] : inFlight)
+      j["in_flight"].push_back({{"frame", k}, {"file", t.path}, {"pid", t.pid}, {"host", t.host}, {"age_seconds", age(t.path)}});
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: %zu frame%s (%s) to %s\n", a.render.scene.c_str(), frames.size(), frames.size() == 1 ? "" : "s",
+              compactRanges(frames, render.frames.step).c_str(), render.output.c_str());
+  std::printf("  complete   %zu\n", complete.size());
+  std::vector<int> inFlightFrames;
+  for (const auto& [k, t] : inFlight)
+    if (inFlightFrames.empty() || inFlightFrames.back() != k) inFlightFrames.push_back(k);
+  std::printf("  in flight  %zu%s\n", inFlightFrames.size(),
+              inFlight.empty() ? "" : " (a temporary file is there: being written, or left by a task that died)");
+  for (const auto& [k, t] : inFlight)
+    std::printf("             frame %d: %s (process %ld%s%s, %.0f s old)\n", k, fs::path(t.path).filename().c_str(),
+                t.pid, t.host.empty() ? "" : " on ", t.host.c_str(), age(t.path));
+  std::printf("  missing    %zu%s%s\n", missing.size(), missing.empty() ? "" : ": ",
+              compactRanges(missing, render.frames.step).c_str());
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> addFarmCommand(CLI::App& app) {
+  CLI::App* farm = app.add_subcommand("farm", "Render a sequence on a Slurm cluster, a job array of frame chunks");
+  farm->require_subcommand(1);
+
+  auto submit = std::make_shared<FarmArguments>();
+  CLI::App* submitCmd = farm->add_subcommand(
+      "submit", "Write a batch script beside the output (.geri-farm/) and submit the chunks not yet rendered (sbatch)");
+  submitCmd->add_option("scene", submit->render.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+  addSceneOverrideOptions(*submitCmd, submit->render);
+  submitCmd->add_option("--chunk", submit->chunk, "Frames per array task (default 8)")->check(CLI::Range(1, 9999999));
+  submitCmd->add_option("--cpus-per-task", submit->cpusPerTask, "CPUs per task (sbatch --cpus-per-task); geri uses them all")
+      ->check(CLI::Range(1, 4096));
+  submitCmd->add_option("--partition", submit->partition, "Slurm partition (sbatch --partition)");
+  submitCmd->add_option("--time", submit->time, "Time limit per task (sbatch --time, e.g. 2:00:00)");
+  submitCmd->add_option("--mem", submit->memory, "Memory per task (sbatch --mem, e.g. 8G)");
+  submitCmd->add_option("--job-name", submit->jobName, "Job name (default geri-SCENE)");
+  submitCmd->add_option("--geri", submit->geri, "The geri the tasks run (default: this one)");
+  submitCmd->add_flag("--dry-run", submit->dryRun, "Print the batch script and the sbatch command; submit nothing");
+  submitCmd->add_flag("-q,--quiet", submit->render.quiet, "Print only the job id");
+
+  auto status = std::make_shared<FarmArguments>();
+  CLI::App* statusCmd =
+      farm->add_subcommand("status", "Count the complete, in-flight (temporary files) and missing frames of a sequence");
+  statusCmd->add_option("scene", status->render.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
+  statusCmd->add_option("-o,--output", status->render.output, "Output pattern (default: the scene's render.output)");
+  statusCmd->add_option("--preview", status->render.preview, "Preview pattern, if the frames have previews");
+  statusCmd->add_option("--frames", status->render.frames, "The frames FIRST-LAST (default: the scene's render.frames)");
+  statusCmd->add_option("--frame-step", status->render.frameStep, "Every Nth frame of the range")->check(CLI::Range(1, 9999999));
+  statusCmd->add_flag("--json", status->json, "Print as JSON");
+
+  return [submitCmd, submit, status] { return submitCmd->parsed() ? runSubmit(*submit) : runStatus(*status); };
+}
+
+}  // namespace geri::cli

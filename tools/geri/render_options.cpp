@@ -1,0 +1,112 @@
+#include "render_options.h"
+
+#include "geri/core/error.h"
+#include "geri/scene/frame.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+namespace geri::cli {
+
+void addSceneOverrideOptions(CLI::App& cmd, RenderArguments& args) {
+  cmd.add_option("-o,--output", args.output, "Output EXR (default: the scene's render.output)");
+  cmd.add_option("--preview", args.preview, "Also write a tone-mapped sRGB preview (e.g. out.png)");
+  cmd.add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20));
+  cmd.add_option("--resolution", args.resolution, "Image size as WIDTHxHEIGHT");
+  cmd.add_option("--seed", args.seed, "Sampling seed");
+  cmd.add_option("--pixel-type", args.pixelType, "EXR pixel type for colour channels")
+      ->check(CLI::IsMember({"half", "float"}));
+  cmd.add_option("--frames", args.frames, "Render the frames FIRST-LAST (inclusive)");
+  cmd.add_option("--frame-step", args.frameStep, "Render every Nth frame of the range")->check(CLI::Range(1, 9999999));
+  cmd.add_flag("--strict", args.strict, "Fail on NaN or infinite sample values instead of leaving them out");
+  cmd.add_option("--geometry-cache", args.geometryCache,
+                 "Keep geometry stage results in this folder and reuse them (default: $GERI_GEOMETRY_CACHE)");
+}
+
+void applyOverrides(const RenderArguments& args, RenderSettings& r) {
+  if (!args.output.empty()) r.output = args.output;
+  if (!args.preview.empty()) r.preview = args.preview;
+  if (args.spp) r.spp = *args.spp;
+  if (args.seed) r.seed = *args.seed;
+  if (!args.resolution.empty()) {
+    std::smatch m;
+    if (!std::regex_match(args.resolution, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")))
+      throw InputError({"--resolution", 0, 0, ""}, "\"" + args.resolution + "\" is not WIDTHxHEIGHT (e.g. 1920x1080)");
+    const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+    if (w < 1 || h < 1 || w > 32768 || h > 32768 || int64_t(w) * h > (int64_t(1) << 28))
+      throw InputError({"--resolution", 0, 0, ""}, "\"" + args.resolution +
+                                                        "\" is out of range; expected 1 to 32768 per side, at most 2^28 pixels");
+    r.width = w;
+    r.height = h;
+  }
+  if (args.pixelType == "half") r.pixelType = ExrPixelType::Half;
+  if (args.pixelType == "float") r.pixelType = ExrPixelType::Float;
+  if (args.frame) r.frames.start = r.frames.end = *args.frame;
+  if (!args.frames.empty()) {
+    std::smatch m;
+    if (!std::regex_match(args.frames, m, std::regex("([0-9]{1,7})(?:-([0-9]{1,7}))?")))
+      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" is not a frame range FIRST-LAST (e.g. 10-20) or a frame");
+    r.frames.start = std::stoi(m[1]);
+    r.frames.end = m[2].matched ? std::stoi(m[2]) : r.frames.start;
+    if (r.frames.end < r.frames.start)
+      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" ends before it starts; expected FIRST ≤ LAST");
+  }
+  if (args.frameStep) r.frames.step = *args.frameStep;
+}
+
+void checkFramePatterns(const RenderSettings& r, const std::string& sceneFile) {
+  if (r.frames.count() <= 1) return;
+  auto check = [&](const std::string& path, const char* what) {
+    if (!path.empty() && !hasFramePattern(path))
+      throw InputError({sceneFile, 0, 0, what}, "\"" + path + "\" has no frame-number pattern, but " +
+                                                    std::to_string(r.frames.count()) +
+                                                    " frames are to be rendered; put #### (or %04d) in the file name");
+  };
+  check(r.output, "render.output");
+  check(r.preview, "render.preview");
+}
+
+void printLoadReport(const Scene& scene, bool quiet) {
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "geri: warning: %s\n", w.c_str());
+  if (quiet) return;
+  for (const Scene::GeometryStage& g : scene.geometryStages)
+    std::fprintf(stderr, "geri: %s: %s: %zu -> %zu faces in %.3f s%s%s\n", g.object.c_str(), g.report.op.c_str(),
+                 g.report.facesIn, g.report.facesOut, g.report.seconds, g.report.details.empty() ? "" : "; ",
+                 g.report.details.c_str());
+}
+
+std::string geometryCacheFolder(const RenderArguments& args, const std::string& fallback) {
+  if (!args.geometryCache.empty()) return args.geometryCache;
+  const char* env = std::getenv("GERI_GEOMETRY_CACHE");
+  if (env && *env) return env;
+  return fallback;
+}
+
+std::vector<int> framesOf(const FrameRange& range) {
+  std::vector<int> frames;
+  for (int k = range.start; k <= range.end; k += range.step) frames.push_back(k);
+  return frames;
+}
+
+bool frameComplete(const RenderSettings& render, int frame) {
+  std::error_code ec;
+  return std::filesystem::exists(framePath(render.output, frame), ec) &&
+         (render.preview.empty() || std::filesystem::exists(framePath(render.preview, frame), ec));
+}
+
+std::string compactRanges(const std::vector<int>& frames, int step, const std::string& separator) {
+  std::string out;
+  for (size_t i = 0; i < frames.size();) {
+    size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + step) ++j;
+    if (!out.empty()) out += separator;
+    out += std::to_string(frames[i]);
+    if (j > i) out += "-" + std::to_string(frames[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+}  // namespace geri::cli
