@@ -43,5 +43,6 @@ foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong
 endforeach()
 
 include(cli_tests.cmake)
+include(farm.cmake)
 include(reference_tests.cmake)
 add_subdirectory(fuzz)

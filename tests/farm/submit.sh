@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# geri farm submit and status without a cluster: a stand-in sbatch on PATH records what it is
+# asked to submit. Checks the batch script (its chunk arithmetic run by bash for every task, the
+# short last chunk, --frame-step), that only incomplete chunks are submitted, that a complete
+# sequence submits nothing, the messages for a missing or failing sbatch and for bad input (and
+# that nothing is then written), and status's counts of complete, in-flight and missing frames.
+# Usage: submit.sh GERI SCENE OUTDIR
+set -euo pipefail
+geri=$1 scene=$2 dir=$3
+rm -rf "$dir" && mkdir -p "$dir/bin"
+fail() {
+  echo "FAIL: $*"
+  exit 1
+}
+out=$dir/out
+
+cat >"$dir/bin/sbatch" <<'EOF'
+#!/bin/bash
+echo "$*" >>"$FAKE_SBATCH_LOG"
+if [ -n "${FAKE_SBATCH_ERROR:-}" ]; then echo "sbatch: error: $FAKE_SBATCH_ERROR" >&2; exit 1; fi
+echo "4242;cluster"
+EOF
+chmod +x "$dir/bin/sbatch"
+export FAKE_SBATCH_LOG=$dir/sbatch.log
+export PATH=$dir/bin:$PATH
+submit() { "$geri" farm submit "$scene" -o "$out/f.####.exr" --resolution 32x18 --spp 1 "$@"; }
+
+# 1. The dry run prints the script and writes nothing.
+script=$(submit --frames 0-9 --chunk 4 --dry-run --partition short --time 1:00:00 --mem 2G --cpus-per-task 3 2>"$dir/err")
+grep -q "would write $out/.geri-farm/geri-scene.sbatch and run: sbatch --parsable --array=0-2" "$dir/err" ||
+  { cat "$dir/err"; fail "dry run message"; }
+for line in "#SBATCH --array=0-2" "#SBATCH --partition=short" "#SBATCH --time=1:00:00" "#SBATCH --mem=2G" \
+  "#SBATCH --cpus-per-task=3" "#SBATCH --output=$out/.geri-farm/geri-scene-%A_%a.log" \
+  "--geometry-cache $out/.geri-farm/cache --spp 1 --resolution 32x18"; do
+  echo "$script" | grep -qF -- "$line" || { echo "$script"; fail "the script lacks: $line"; }
+done
+[ ! -e "$out" ] && [ ! -e "$FAKE_SBATCH_LOG" ] || fail "the dry run wrote files or submitted"
+
+# The script's own arithmetic, as each array task would run it (geri replaced by echo).
+frames_of_task() {
+  echo "$1" | sed "s|^exec .*geri' render|exec echo render|; s|^exec [^ ]*geri render|exec echo render|" >"$dir/task.sh"
+  SLURM_ARRAY_TASK_ID=$2 SLURM_CPUS_PER_TASK=${3:-} bash "$dir/task.sh" | grep -o -- '--frames [0-9-]* --frame-step [0-9]*\( --resume --threads [0-9]*\)\?'
+}
+[ "$(frames_of_task "$script" 0 3)" = "--frames 0-3 --frame-step 1 --resume --threads 3" ] || fail "task 0: $(frames_of_task "$script" 0 3)"
+[ "$(frames_of_task "$script" 2)" = "--frames 8-9 --frame-step 1" ] || fail "task 2 (the short last chunk): $(frames_of_task "$script" 2)"
+SLURM_ARRAY_TASK_ID=3 bash "$dir/task.sh" >/dev/null 2>&1 && fail "task 3 does not exist, but ran"
+stepped=$(submit --frames 10-30 --frame-step 5 --chunk 2 --dry-run 2>/dev/null)
+echo "$stepped" | grep -q "#SBATCH --array=0-2" || fail "frames 10-30 by 5 in chunks of 2 are 3 tasks"
+[ "$(frames_of_task "$stepped" 1)" = "--frames 20-25 --frame-step 5" ] || fail "stepped task 1: $(frames_of_task "$stepped" 1)"
+[ "$(frames_of_task "$stepped" 2)" = "--frames 30-30 --frame-step 5" ] || fail "stepped task 2: $(frames_of_task "$stepped" 2)"
+
+# 2. Submitting: the script beside the output, the cache filled, the job id on stdout.
+job=$(submit --frames 0-9 --chunk 4 2>"$dir/err")
+[ "$job" = 4242 ] || fail "job id: '$job'"
+grep -q "submitted job 4242 (geri-scene): 3 array tasks (0-2) for frames 0-9" "$dir/err" || { cat "$dir/err"; fail "message"; }
+[ "$(tail -1 "$FAKE_SBATCH_LOG")" = "--parsable --array=0-2 $out/.geri-farm/geri-scene.sbatch" ] || fail "sbatch got: $(tail -1 "$FAKE_SBATCH_LOG")"
+[ -x "$out/.geri-farm/geri-scene.sbatch" ] || fail "no executable batch script"
+[ "$(ls "$out/.geri-farm/cache" | grep -c '\.geom$')" -eq 1 ] || fail "the geometry cache was not filled at submission"
+grep -q "cached" "$dir/err" && fail "the first submission found the stage in a cache that was empty"
+
+# 3. Frames 0-3 and 8 there: chunk 0 is complete, chunk 2 is not (frame 9 is missing).
+mkdir -p "$out" && for k in 0 1 2 3 8; do touch "$(printf "$out/f.%04d.exr" $k)"; done
+touch "$out/.f.0005.tmp12345@elsewhere.exr"
+submit --frames 0-9 --chunk 4 2>"$dir/err" >/dev/null
+grep -q "skipping 1 of 3 chunks, whose frames are all rendered (frames 0-3)" "$dir/err" || { cat "$dir/err"; fail "skip message"; }
+[ "$(tail -1 "$FAKE_SBATCH_LOG" | cut -d' ' -f2)" = "--array=1-2" ] || fail "expected --array=1-2: $(tail -1 "$FAKE_SBATCH_LOG")"
+grep -q "subdivide (loop, 2 levels): 6966 -> 111456 faces in 0.000 s; cached" "$dir/err" || fail "the second submission missed the cache"
+status=$("$geri" farm status "$scene" --frames 0-9 -o "$out/f.####.exr")
+echo "$status" | grep -q "complete   5" || { echo "$status"; fail "status: complete"; }
+echo "$status" | grep -q "in flight  1" || { echo "$status"; fail "status: in flight"; }
+echo "$status" | grep -q "frame 5: .f.0005.tmp12345@elsewhere.exr (process 12345 on elsewhere" || { echo "$status"; fail "status: the temporary"; }
+echo "$status" | grep -q "missing    4: 4, 6-7, 9" || { echo "$status"; fail "status: missing"; }
+json=$("$geri" farm status "$scene" --frames 0-9 -o "$out/f.####.exr" --json)
+echo "$json" | grep -q '"missing_ranges": "4, 6-7, 9"' || { echo "$json"; fail "status --json"; }
+# A render's --resume leaves the other machine's temporary alone (its process cannot be seen from here).
+"$geri" render "$scene" --frames 5 -o "$out/f.####.exr" --resolution 8x8 --spp 1 --resume -q
+[ -e "$out/.f.0005.tmp12345@elsewhere.exr" ] || fail "--resume removed another machine's temporary"
+
+# 4. Everything rendered: nothing submitted, exit 0, no job id.
+for k in 4 5 6 7 9; do touch "$(printf "$out/f.%04d.exr" $k)"; done
+before=$(wc -l <"$FAKE_SBATCH_LOG")
+job=$(submit --frames 0-9 --chunk 4 2>"$dir/err") || fail "a complete sequence is not an error"
+[ -z "$job" ] && grep -q "all 10 frames of .* are rendered; nothing to submit" "$dir/err" || { cat "$dir/err"; fail "complete message"; }
+[ "$(wc -l <"$FAKE_SBATCH_LOG")" = "$before" ] || fail "a complete sequence was submitted"
+
+# 5. sbatch failing, sbatch missing, bad input: one message, exit 1 (2 for usage), nothing submitted.
+rm "$out"/f.0009.exr
+if FAKE_SBATCH_ERROR="invalid partition specified: nosuch" submit --frames 0-9 --partition nosuch 2>"$dir/err" >/dev/null; then fail "sbatch failed, but submit did not"; fi
+grep -q "geri: error: sbatch refused the job (exit status 1): sbatch: error: invalid partition specified: nosuch" "$dir/err" ||
+  { cat "$dir/err"; fail "sbatch failure message"; }
+set +e
+PATH=/nonexistent "$geri" farm submit "$scene" --frames 0-9 -o "$out/f.####.exr" 2>"$dir/err" >/dev/null
+code=$?
+set -e
+[ $code -eq 1 ] && grep -q "geri: error: cannot run sbatch (No such file or directory): is this a Slurm submit host" "$dir/err" ||
+  { cat "$dir/err"; fail "missing sbatch: exit $code"; }
+expect_error() {  # CODE PATTERN ARGS...
+  local code=$1 pattern=$2
+  shift 2
+  before=$(wc -l <"$FAKE_SBATCH_LOG")
+  set +e
+  "$geri" farm submit "$@" 2>"$dir/err" >/dev/null
+  local got=$?
+  set -e
+  [ $got -eq "$code" ] && grep -q -- "$pattern" "$dir/err" || { cat "$dir/err"; fail "$* exited $got; expected $code and: $pattern"; }
+  [ "$(wc -l <"$FAKE_SBATCH_LOG")" = "$before" ] || fail "$* submitted a job"
+}
+expect_error 1 "\"$dir/one.exr\" has no frame-number pattern, but 8 frames are to be rendered" "$scene" -o "$dir/one.exr"
+[ ! -e "$dir/.geri-farm" ] || fail "a refused submission wrote its script"
+expect_error 1 "--frames: .7-3. ends before it starts" "$scene" -o "$out/f.####.exr" --frames 7-3
+expect_error 2 "--chunk: Value 0 not in range" "$scene" --chunk 0
+expect_error 1 "nothing.json: file does not exist" "$dir/nothing.json"
+expect_error 1 "--geri: \"$dir/nothing\" is not an executable file" "$scene" -o "$out/f.####.exr" --geri "$dir/nothing"
+echo '{"render": {"output": "x.####.exr"}, "objects": [{"name": "a", "mesh": "no-such.off"}]}' >"$dir/broken.json"
+expect_error 1 "no-such.off" "$dir/broken.json"
+echo "farm submit: ok"
