@@ -331,20 +331,25 @@ GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<Ge
   return key;
 }
 
-std::string encodeCachedGeometry(const GeometryCacheKey& key, const CachedGeometry& entry) {
-  StringSink payload;
-  reports(payload, entry.reports);
-  mesh(payload, entry.mesh);
+std::string geometryCacheEntry(const GeometryCacheKey& key, const std::string& payload) {
   StringSink file;
+  file.bytes.reserve(kHeaderSize + payload.size());
   file.put(kMagic, sizeof kMagic);
   file.value(kFormatVersion);
   file.value(kByteOrderMark);
   file.put(key.bytes.data(), 16);
-  file.value(uint64_t(payload.bytes.size()));
-  const std::array<uint8_t, 16> sum = checksum(payload.bytes.data(), payload.bytes.size());
+  file.value(uint64_t(payload.size()));
+  const std::array<uint8_t, 16> sum = checksum(payload.data(), payload.size());
   file.put(sum.data(), 16);
-  file.bytes += payload.bytes;
+  file.bytes += payload;
   return std::move(file.bytes);
+}
+
+std::string encodeCachedGeometry(const GeometryCacheKey& key, const CachedGeometry& entry) {
+  StringSink payload;
+  reports(payload, entry.reports);
+  mesh(payload, entry.mesh);
+  return geometryCacheEntry(key, payload.bytes);
 }
 
 CachedGeometry decodeCachedGeometry(const std::string& bytes, const GeometryCacheKey& key) {

@@ -43,6 +43,9 @@ struct CachedGeometry {
 // the payload), then the payload. Little-endian as written; a file from a machine of the other
 // byte order fails the magic check.
 std::string encodeCachedGeometry(const GeometryCacheKey& key, const CachedGeometry& entry);
+// The entry bytes for a payload given as bytes: the header for `payload`, then `payload` (what
+// encodeCachedGeometry does with the payload it makes; fuzzing feeds its own through it).
+std::string geometryCacheEntry(const GeometryCacheKey& key, const std::string& payload);
 // Throws std::runtime_error saying what is wrong for bytes that are not a whole, intact entry
 // for `key`, or whose mesh is inconsistent (an index out of range, counts that disagree).
 CachedGeometry decodeCachedGeometry(const std::string& bytes, const GeometryCacheKey& key);

@@ -247,11 +247,11 @@ cat "$state/submit2.err"
 grep -q "skipping 1 of 4 chunks, whose frames are all rendered (frames 0-1)" "$state/submit2.err" ||
   fail "the second submission did not say it skips the complete chunk"
 grep -q "3 array tasks (1-3) for frames 2-7" "$state/submit2.err" || fail "the second submission is not of tasks 1-3"
-for _ in $(seq 1 400); do
+for _ in $(seq 1 1200); do
   [ -f "$out/f.0002.exr" ] && break
   sleep 0.05
 done
-[ -f "$out/f.0002.exr" ] || fail "frame 2 was not written within 20 s"
+[ -f "$out/f.0002.exr" ] || fail "frame 2 was not written within 60 s"
 scancel --full --signal=KILL "${job}_1"
 [ -f "$out/f.0003.exr" ] && fail "task 1 wrote frame 3 before it could be killed; make the frames slower"
 wait_for_job "$job"

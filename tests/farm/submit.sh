@@ -20,7 +20,11 @@ echo "$*" >>"$FAKE_SBATCH_LOG"
 if [ -n "${FAKE_SBATCH_ERROR:-}" ]; then echo "sbatch: error: $FAKE_SBATCH_ERROR" >&2; exit 1; fi
 echo "4242;cluster"
 EOF
-chmod +x "$dir/bin/sbatch"
+cat >"$dir/bin/squeue" <<'EOF'
+#!/bin/bash
+printf '%b' "${FAKE_SQUEUE:-}"
+EOF
+chmod +x "$dir/bin/sbatch" "$dir/bin/squeue"
 export FAKE_SBATCH_LOG=$dir/sbatch.log
 export PATH=$dir/bin:$PATH
 submit() { "$geri" farm submit "$scene" -o "$out/f.####.exr" --resolution 32x18 --spp 1 "$@"; }
@@ -75,6 +79,10 @@ echo "$json" | grep -q '"missing_ranges": "4, 6-7, 9"' || { echo "$json"; fail "
 # A render's --resume leaves the other machine's temporary alone (its process cannot be seen from here).
 "$geri" render "$scene" --frames 5 -o "$out/f.####.exr" --resolution 8x8 --spp 1 --resume -q
 [ -e "$out/.f.0005.tmp12345@elsewhere.exr" ] || fail "--resume removed another machine's temporary"
+
+# A job of the same name still in the queue: submitted anyway, with a warning.
+FAKE_SQUEUE='77\n77\n' submit --frames 0-9 --chunk 4 2>"$dir/err" >/dev/null
+grep -q "warning: job 77 named geri-scene is still queued or running" "$dir/err" || { cat "$dir/err"; fail "no warning of the queued job"; }
 
 # 4. Everything rendered: nothing submitted, exit 0, no job id.
 for k in 4 5 6 7 9; do touch "$(printf "$out/f.%04d.exr" $k)"; done

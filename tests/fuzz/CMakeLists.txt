@@ -2,7 +2,7 @@
 #  - GERI_FUZZ=ON (clang, cmake/Fuzz.cmake): one libFuzzer executable per target; tools/fuzz runs them.
 #  - With the tests: all targets in geri_fuzz_replay, which runs each target over its seed corpus
 #    and the inputs that once broke it (ctest -L fuzz).
-set(GERI_FUZZ_TARGETS fuzz_scene fuzz_obj fuzz_ply fuzz_gltf fuzz_mesh_ops)
+set(GERI_FUZZ_TARGETS fuzz_scene fuzz_obj fuzz_ply fuzz_gltf fuzz_mesh_ops fuzz_geometry_cache)
 
 function(geri_fuzz_target_setup target)
   # gltf_import.h is private to the scene module; fuzz_gltf calls the importer directly.

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -219,6 +220,20 @@ int runSubmit(const FarmArguments& a) {
     std::fprintf(stderr, "geri: farm: all %zu frames of %s are rendered; nothing to submit\n", chunks.frames.size(),
                  render.output.c_str());
     return 0;
+  }
+  // A job of the same name still queued or running would render its unfinished chunks too.
+  const ProcessResult queued = runProcess({"squeue", "--noheader", "--me", "--name=" + jobName, "--format=%F"});
+  if (queued.started && queued.exitStatus == 0 && !trimmed(queued.out).empty()) {
+    std::set<std::string> ids;  // one line per array task: the same array job id many times
+    std::istringstream lines(queued.out);
+    for (std::string line; std::getline(lines, line);)
+      if (!trimmed(line).empty()) ids.insert(trimmed(line));
+    std::string jobs;
+    for (const std::string& id : ids) jobs += (jobs.empty() ? "" : ", ") + id;
+    std::fprintf(stderr,
+                 "geri: farm: warning: job %s named %s is still queued or running; the frames it has not finished yet "
+                 "are submitted again (scancel it first to avoid rendering them twice)\n",
+                 jobs.c_str(), jobName.c_str());
   }
   writeFileAtomically(scriptPath, script);
   const ProcessResult sbatch = runProcess({"sbatch", "--parsable", "--array=" + array, scriptPath.string()});
