@@ -91,6 +91,17 @@ job=$(submit --frames 0-9 --chunk 4 2>"$dir/err") || fail "a complete sequence i
 [ -z "$job" ] && grep -q "all 10 frames of .* are rendered; nothing to submit" "$dir/err" || { cat "$dir/err"; fail "complete message"; }
 [ "$(wc -l <"$FAKE_SBATCH_LOG")" = "$before" ] || fail "a complete sequence was submitted"
 
+# geri render's cache: GERI_GEOMETRY_CACHE, and --geometry-cache before it.
+small=(--frames 0 --resolution 8x8 --spp 1)
+GERI_GEOMETRY_CACHE=$dir/env-cache "$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" 2>"$dir/err"
+grep -q "cached" "$dir/err" && fail "a first render found an empty cache full"
+GERI_GEOMETRY_CACHE=$dir/env-cache "$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" 2>"$dir/err"
+grep -q "faces in 0.000 s; cached" "$dir/err" || { cat "$dir/err"; fail "GERI_GEOMETRY_CACHE was not used"; }
+GERI_GEOMETRY_CACHE=$dir/env-cache "$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" --geometry-cache "$dir/flag-cache" -q
+[ "$(ls "$dir/env-cache")" = "$(ls "$dir/flag-cache")" ] || fail "--geometry-cache did not take the entry"
+"$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" 2>"$dir/err"
+grep -q "cached" "$dir/err" && fail "a plain render used a cache"
+
 # 5. sbatch failing, sbatch missing, bad input: one message, exit 1 (2 for usage), nothing submitted.
 rm "$out"/f.0009.exr
 if FAKE_SBATCH_ERROR="invalid partition specified: nosuch" submit --frames 0-9 --partition nosuch 2>"$dir/err" >/dev/null; then fail "sbatch failed, but submit did not"; fi
