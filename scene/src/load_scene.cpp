@@ -62,6 +62,9 @@ std::string readTextFile(const std::string& path) {
   return buffer.str();
 }
 
+const std::vector<std::string> kTopLevelKeys{"version", "render", "camera", "ambient", "background", "materials",
+                                             "lights",  "objects", "include"};
+
 const std::vector<std::string>& aovChoices() {
   static const std::vector<std::string> names{"Z", "N", "albedo", "objectId"};
   return names;
@@ -80,8 +83,7 @@ class SceneLoader {
     scene.file = file_;
     Node root(doc_, file_, doc_.root, "");
     if (!doc_.root.is_object()) root.fail("the scene must be a JSON object");
-    ObjectReader top(root, {"version", "render", "camera", "ambient", "background", "materials", "lights", "objects",
-                            "include"});
+    ObjectReader top(root, kTopLevelKeys);
     top.finish();
     if (auto v = top.optional("version")) v->integer(1, 1);
     if (auto r = top.optional("render")) readRender(*r, scene.render);
@@ -103,8 +105,7 @@ class SceneLoader {
     RenderSettings render;
     Node root(doc_, file_, doc_.root, "");
     if (!doc_.root.is_object()) root.fail("the scene must be a JSON object");
-    ObjectReader top(root, {"version", "render", "camera", "ambient", "background", "materials", "lights", "objects",
-                            "include"});
+    ObjectReader top(root, kTopLevelKeys);
     top.finish();
     if (auto v = top.optional("version")) v->integer(1, 1);
     if (auto r = top.optional("render")) readRender(*r, render);

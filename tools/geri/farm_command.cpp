@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -91,12 +92,15 @@ std::vector<std::string> passedRenderOptions(const RenderArguments& r, const Ren
   return out;
 }
 
+// The sequence's frames in chunks of `chunk` (the last may be short); chunk c is array task c.
 struct Chunking {
   std::vector<int> frames;  // of the sequence, in order
   int chunk = 1;            // frames per array task
   size_t count() const { return (frames.size() + size_t(chunk) - 1) / size_t(chunk); }
-  int first(size_t c) const { return frames[c * size_t(chunk)]; }
-  int last(size_t c) const { return frames[std::min(frames.size(), (c + 1) * size_t(chunk)) - 1]; }
+  std::vector<int> framesOf(size_t c) const {
+    const size_t begin = c * size_t(chunk), end = std::min(frames.size(), begin + size_t(chunk));
+    return {frames.begin() + ptrdiff_t(begin), frames.begin() + ptrdiff_t(end)};
+  }
 };
 
 std::string batchScript(const FarmArguments& a, const RenderSettings& render, const Chunking& chunks,
@@ -187,9 +191,8 @@ int runSubmit(const FarmArguments& a) {
   chunks.chunk = a.chunk;
   std::vector<int> incomplete, complete;
   for (size_t c = 0; c < chunks.count(); ++c) {
-    bool done = true;
-    for (size_t i = c * size_t(a.chunk); done && i < std::min(chunks.frames.size(), (c + 1) * size_t(a.chunk)); ++i)
-      done = frameComplete(render, chunks.frames[i]);
+    const std::vector<int> frames = chunks.framesOf(c);
+    const bool done = std::all_of(frames.begin(), frames.end(), [&](int k) { return frameComplete(render, k); });
     (done ? complete : incomplete).push_back(int(c));
   }
   const std::string jobName = jobNameFor(a);
@@ -198,9 +201,10 @@ int runSubmit(const FarmArguments& a) {
   const std::string array = compactRanges(incomplete, 1, ",");
   auto chunkFrames = [&](const std::vector<int>& list) {
     std::vector<int> frames;
-    for (int c : list)
-      for (size_t i = size_t(c) * size_t(a.chunk); i < std::min(chunks.frames.size(), size_t(c + 1) * size_t(a.chunk)); ++i)
-        frames.push_back(chunks.frames[i]);
+    for (int c : list) {
+      const std::vector<int> those = chunks.framesOf(size_t(c));
+      frames.insert(frames.end(), those.begin(), those.end());
+    }
     return compactRanges(frames, render.frames.step);
   };
   if (!complete.empty() && !incomplete.empty())
@@ -250,8 +254,14 @@ int runSubmit(const FarmArguments& a) {
     std::fprintf(stderr, "geri: farm: submitted job %s (%s): %zu array task%s (%s) for frames %s\n", job.c_str(),
                  jobName.c_str(), incomplete.size(), incomplete.size() == 1 ? "" : "s", array.c_str(),
                  chunkFrames(incomplete).c_str());
-    std::fprintf(stderr, "geri: farm: logs in %s/%s-%s_*.log; `geri farm status %s` counts the frames\n",
-                 folder.c_str(), jobName.c_str(), job.c_str(), a.render.scene.c_str());
+    // The status command for the same files and frames.
+    std::string status = "geri farm status " + shellQuoted(a.render.scene);
+    if (!a.render.frames.empty()) status += " --frames " + a.render.frames;
+    if (a.render.frameStep) status += " --frame-step " + std::to_string(*a.render.frameStep);
+    if (!a.render.output.empty()) status += " -o " + shellQuoted(render.output);
+    if (!a.render.preview.empty()) status += " --preview " + shellQuoted(render.preview);
+    std::fprintf(stderr, "geri: farm: logs in %s/%s-%s_*.log; `%s` counts the frames\n", folder.c_str(),
+                 jobName.c_str(), job.c_str(), status.c_str());
   }
   std::printf("%s\n", job.c_str());
   return 0;
