@@ -3,7 +3,8 @@
 # asked to submit. Checks the batch script (its chunk arithmetic run by bash for every task, the
 # short last chunk, --frame-step), that only incomplete chunks are submitted, that a complete
 # sequence submits nothing, the messages for a missing or failing sbatch and for bad input (and
-# that nothing is then written), and status's counts of complete, in-flight and missing frames.
+# that nothing is then written), status's counts of complete, in-flight and missing frames, and
+# geri render's geometry cache: where it is taken from, and four processes racing to write it.
 # Usage: submit.sh GERI SCENE OUTDIR
 set -euo pipefail
 geri=$1 scene=$2 dir=$3
@@ -101,6 +102,18 @@ GERI_GEOMETRY_CACHE=$dir/env-cache "$geri" render "$scene" "${small[@]}" -o "$di
 [ "$(ls "$dir/env-cache")" = "$(ls "$dir/flag-cache")" ] || fail "--geometry-cache did not take the entry"
 "$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" 2>"$dir/err"
 grep -q "cached" "$dir/err" && fail "a plain render used a cache"
+
+# Four processes missing the same entry at once: each computes and writes it, one whole file stays
+# (no temporaries), and it is read back without a warning.
+pids=()
+for i in 1 2 3 4; do
+  "$geri" render "$scene" "${small[@]}" -o "$dir/race$i.exr" --geometry-cache "$dir/race-cache" -q &
+  pids+=($!)
+done
+for pid in "${pids[@]}"; do wait "$pid" || fail "a render racing for the cache failed"; done
+[ "$(ls -A "$dir/race-cache" | wc -l)" -eq 1 ] || { ls -A "$dir/race-cache"; fail "racing writers left more than one file"; }
+"$geri" render "$scene" "${small[@]}" -o "$dir/r.exr" --geometry-cache "$dir/race-cache" 2>"$dir/err"
+grep -q "cached" "$dir/err" && ! grep -q "warning" "$dir/err" || { cat "$dir/err"; fail "the raced entry was not read back cleanly"; }
 
 # 5. sbatch failing, sbatch missing, bad input: one message, exit 1 (2 for usage), nothing submitted.
 rm "$out"/f.0009.exr
