@@ -202,6 +202,29 @@ TEST_SUITE("scene_loader") {
     MESSAGE(m.triangleCount() << " triangles; worst " << worstPixels << " px; mean edge near " << nearLength / nearCount << ", far " << farLength / farCount);
     CHECK(worstPixels <= 6.0 * 1.001);
     CHECK(farLength / farCount > 2 * nearLength / nearCount);  // coarser where a pixel covers more
+
+    // The command line's image size (SceneOptions::overrideRender, as --resolution gives it) is
+    // the one measured against: four times the height, edges of at most 6 of those pixels.
+    SceneOptions larger;
+    larger.overrideRender = [](RenderSettings& r) { r.width = 256, r.height = 192; };
+    const Scene big = loadSceneFromText(
+        R"({"render": {"width": 64, "height": 48},
+           "camera": {"position": [0, 1, 6], "look_at": [0, 0, -4], "fov_y": 40},
+           "materials": {"m": {}},
+           "objects": [{"name": "p", "material": "m", "shape": {"type": "plane", "size": 16},
+                        "geometry": [{"op": "displace", "texture": "ramp.pgm", "scale": 0.2, "edge_pixels": 6}]}]})",
+        (scratch() / "scene.json").string(), larger);
+    CHECK(big.render.height == 192);
+    double worstBig = 0;
+    const TriangleMesh& mb = big.objects[0].mesh;
+    for (size_t t = 0; t < mb.triangleCount(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3f a = mb.positions[mb.triangles[3 * t + k]], b = mb.positions[mb.triangles[3 * t + (k + 1) % 3]];
+        const float depth = dot(0.5f * (a + b) - eye, forward);
+        if (depth > 0.01f * std::sqrt(101.0f)) worstBig = std::max(worstBig, double(length(a - b) * 4 * perUnit / depth));
+      }
+    CHECK(worstBig <= 6.0 * 1.001);
+    CHECK(mb.triangleCount() > 4 * m.triangleCount());
     CHECK(loadError(R"({"materials": {"m": {}}, "objects": [{"name": "p", "material": "m", "shape": {"type": "plane"}, "geometry": [{"op": "displace", "texture": "ramp.pgm", "edge_pixels": 2, "edge_length": 1}]}]})").find("not both") != std::string::npos);
   }
 

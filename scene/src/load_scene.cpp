@@ -88,6 +88,7 @@ class SceneLoader {
     top.finish();
     if (auto v = top.optional("version")) v->integer(1, 1);
     if (auto r = top.optional("render")) readRender(*r, scene.render);
+    if (options_.overrideRender) options_.overrideRender(scene.render);
     if (auto c = top.optional("camera")) readCamera(*c, scene.camera, scene.cameraMotion);
     if (auto a = top.optional("ambient")) scene.ambient = a->colour();
     if (auto b = top.optional("background")) scene.background = b->colour();

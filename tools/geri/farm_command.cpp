@@ -183,6 +183,7 @@ int runSubmit(const FarmArguments& a) {
   SceneOptions sceneOptions;
   sceneOptions.geometryCache = cache;
   sceneOptions.writeGeometryCache = !a.dryRun;
+  sceneOptions.overrideRender = [&](RenderSettings& r) { applyOverrides(a.render, r); };
   const Scene scene = loadScene(a.render.scene, sceneOptions);
   printLoadReport(scene, a.render.quiet);
 

@@ -34,8 +34,8 @@ int runRender(const RenderArguments& args) {
   const auto start = Clock::now();
   SceneOptions sceneOptions;
   sceneOptions.geometryCache = geometryCacheFolder(args);
+  sceneOptions.overrideRender = [&](RenderSettings& r) { applyOverrides(args, r); };
   Scene scene = loadScene(args.scene, sceneOptions);
-  applyOverrides(args, scene.render);
   checkFramePatterns(scene.render, scene.file);
   printLoadReport(scene, args.quiet);
 

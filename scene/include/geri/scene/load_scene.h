@@ -3,6 +3,7 @@
 
 #include "geri/scene/scene.h"
 
+#include <functional>
 #include <string>
 
 namespace geri {
@@ -14,6 +15,10 @@ struct SceneOptions {
   std::string geometryCache;
   // With a cache: false only reads it (a dry run that should leave no files).
   bool writeGeometryCache = true;
+  // Changes to the "render" block (the command line's --resolution, --spp, …), made as soon as
+  // it is read: what the geometry stage measures against the image (displacement's
+  // edge_pixels) then sees the size that will be rendered.
+  std::function<void(RenderSettings&)> overrideRender;
 };
 
 // Loads and checks the scene at `path`, reads its meshes and runs them through the geometry
