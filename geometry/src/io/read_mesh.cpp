@@ -1,4 +1,5 @@
 #include "geri/geometry/mesh_io.h"
+#include "geri/geometry/point_cloud.h"
 
 #include "geri/geometry/mesh_ops.h"
 #include "readers.h"
@@ -131,22 +132,23 @@ std::string lowercaseExtension(const std::string& path) {
 }
 
 // Checked here, once, so every format reports a missing or unreadable file the same way
-// (tinyobjloader and tinygltf would each phrase it differently, or not at all).
-void requireReadableFile(const std::string& path) {
+// (tinyobjloader and tinygltf would each phrase it differently, or not at all). `kind` is
+// "mesh" or "point cloud", `formats` what such a file may be.
+void requireReadableFile(const std::string& path, const std::string& kind, const std::string& formats) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   // ELOOP (a symlink loop), EACCES on a parent directory and the like are not "does not exist".
   if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
-    meshio::fail(path, 0, "", "cannot access the mesh file: " + ec.message() + "; expected a readable mesh file");
+    meshio::fail(path, 0, "", "cannot access the " + kind + " file: " + ec.message() + "; expected a readable " + kind + " file");
   if (ec || !std::filesystem::exists(status))
-    meshio::fail(path, 0, "", "mesh file does not exist; expected a path to an existing OBJ, PLY, OFF or glTF file");
+    meshio::fail(path, 0, "", kind + " file does not exist; expected a path to an existing " + formats + " file");
   if (std::filesystem::is_directory(status))
-    meshio::fail(path, 0, "", "is a directory; expected a mesh file");
+    meshio::fail(path, 0, "", "is a directory; expected a " + kind + " file");
   // Opening a FIFO or device would block or never end.
   if (!std::filesystem::is_regular_file(status))
-    meshio::fail(path, 0, "", "is not a regular file; expected a mesh file");
+    meshio::fail(path, 0, "", "is not a regular file; expected a " + kind + " file");
   std::FILE* probe = std::fopen(path.c_str(), "rb");
-  if (!probe) meshio::fail(path, 0, "", std::string("cannot open the mesh file: ") + std::strerror(errno));
+  if (!probe) meshio::fail(path, 0, "", "cannot open the " + kind + " file: " + std::strerror(errno));
   std::fclose(probe);
 }
 
@@ -164,7 +166,7 @@ PolygonMesh readMesh(const std::string& path) {
     meshio::fail(path, 0, "",
                  (ext.empty() ? std::string("mesh file has no extension") : "unsupported mesh file extension '" + ext + "'") +
                      "; expected one of .obj, .ply, .off, .gltf, .glb (case-insensitive)");
-  requireReadableFile(path);
+  requireReadableFile(path, "mesh", "OBJ, PLY, OFF or glTF");
   PolygonMesh mesh = reader(path);
   checkMeshIndices(mesh, path);
   // Nothing downstream can use a mesh without faces, and every format reads an empty or
@@ -173,6 +175,29 @@ PolygonMesh readMesh(const std::string& path) {
     meshio::fail(path, 0, "", "the file holds no faces (" + std::to_string(mesh.positions.size()) +
                                   " vertices); expected a mesh with at least one face");
   return mesh;
+}
+
+PointCloud readPointCloud(const std::string& path) {
+  const std::string ext = lowercaseExtension(path);
+  if (ext != ".ply" && ext != ".obj")
+    meshio::fail(path, 0, "",
+                 (ext.empty() ? std::string("point cloud file has no extension")
+                              : "unsupported point cloud file extension '" + ext + "'") +
+                     "; expected .ply or .obj (case-insensitive)");
+  requireReadableFile(path, "point cloud", "PLY or OBJ");
+  PointCloud cloud = ext == ".ply" ? meshio::readPlyPoints(path) : meshio::readObjPoints(path);
+  const std::string element = ext == ".ply" ? "vertex element" : "v statements";
+  if (cloud.positions.empty())
+    meshio::fail(path, 0, element, "the file holds no points; expected a point cloud");
+  for (size_t i = 0; i < cloud.normals.size(); ++i) {
+    const Vec3f& n = cloud.normals[i];
+    const float l = length(n);
+    if (!(l > 0) || !std::isfinite(l))
+      meshio::fail(path, 0, (ext == ".ply" ? "vertex " : "normal ") + std::to_string(i),
+                   "the normal has zero length; expected normals of non-zero length, or none at all");
+    cloud.normals[i] = n / l;
+  }
+  return cloud;
 }
 
 }  // namespace geri

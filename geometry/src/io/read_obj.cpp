@@ -182,15 +182,11 @@ void rejectWhatTinyobjloaderIgnores(const std::string& path) {
   });
 }
 
-PolygonMesh readObj(const std::string& path) {
-  rejectWhatTinyobjloaderIgnores(path);
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;
-  config.vertex_color = false;
-  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
-  config.mtl_search_path = directory.empty() ? "." : directory.string();
+namespace {
 
-  tinyobj::ObjReader reader;
+// The file through tinyobjloader, after the checks it does not make; its errors as InputErrors.
+void parseObjFile(const std::string& path, const tinyobj::ObjReaderConfig& config, tinyobj::ObjReader& reader) {
+  rejectWhatTinyobjloaderIgnores(path);
   if (!reader.ParseFromFile(path, config)) {
     const std::string message = trimmed(reader.Error());
     fail(path, lineNumberIn(message), "",
@@ -198,6 +194,53 @@ PolygonMesh readObj(const std::string& path) {
              "; expected valid OBJ statements with 1-based (or negative, relative) indices");
   }
   if (!reader.Error().empty()) fail(path, lineNumberIn(reader.Error()), "", trimmed(reader.Error()));
+}
+
+std::vector<Vec3f> checkedPositions(const std::string& path, const tinyobj::attrib_t& attrib) {
+  const size_t positionCount = attrib.vertices.size() / 3;
+  std::vector<Vec3f> positions(positionCount);
+  for (size_t v = 0; v < positionCount; ++v) {
+    const Vec3f p(float(attrib.vertices[3 * v]), float(attrib.vertices[3 * v + 1]), float(attrib.vertices[3 * v + 2]));
+    if (!isFinite(p))
+      fail(path, lineOfStatement(path, "v", v), "vertex " + std::to_string(v),
+           "coordinate is infinite or too large for a float; expected finite numbers");
+    positions[v] = p;
+  }
+  return positions;
+}
+
+}  // namespace
+
+PointCloud readObjPoints(const std::string& path) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  parseObjFile(path, config, reader);
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  PointCloud cloud;
+  cloud.positions = checkedPositions(path, attrib);
+  const size_t normalCount = attrib.normals.size() / 3;
+  if (normalCount > 0 && normalCount != cloud.positions.size())
+    fail(path, lineOfStatement(path, "vn", std::min(normalCount, cloud.positions.size())), "vn statement",
+         std::to_string(normalCount) + " normals ('vn' lines) for " + std::to_string(cloud.positions.size()) +
+             " points ('v' lines); expected one normal per point, in the same order, or none");
+  cloud.normals.resize(normalCount);
+  for (size_t n = 0; n < normalCount; ++n)
+    cloud.normals[n] = Vec3f(float(attrib.normals[3 * n]), float(attrib.normals[3 * n + 1]),
+                             float(attrib.normals[3 * n + 2]));
+  return cloud;
+}
+
+PolygonMesh readObj(const std::string& path) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;
+  config.vertex_color = false;
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  config.mtl_search_path = directory.empty() ? "." : directory.string();
+
+  tinyobj::ObjReader reader;
+  parseObjFile(path, config, reader);
   const std::string missingLibrary = missingMaterialFile(reader.Warning());
   if (!missingLibrary.empty())
     fail(path, lineOfMtllib(path, missingLibrary), "mtllib",
@@ -207,15 +250,8 @@ PolygonMesh readObj(const std::string& path) {
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   PolygonMesh mesh;
 
-  const size_t positionCount = attrib.vertices.size() / 3;
-  mesh.positions.resize(positionCount);
-  for (size_t v = 0; v < positionCount; ++v) {
-    const Vec3f p(float(attrib.vertices[3 * v]), float(attrib.vertices[3 * v + 1]), float(attrib.vertices[3 * v + 2]));
-    if (!isFinite(p))
-      fail(path, lineOfStatement(path, "v", v), "vertex " + std::to_string(v),
-           "coordinate is infinite or too large for a float; expected finite numbers");
-    mesh.positions[v] = p;
-  }
+  mesh.positions = checkedPositions(path, attrib);
+  const size_t positionCount = mesh.positions.size();
   const size_t normalCount = attrib.normals.size() / 3;
   mesh.normals.values.resize(normalCount);
   for (size_t n = 0; n < normalCount; ++n)

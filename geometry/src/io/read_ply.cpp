@@ -475,12 +475,13 @@ PlyProperty* findScalar(PlyElement& element, const char* name) {
   return nullptr;
 }
 
-// Marks the properties the mesh is built from.
-Layout assignRoles(PlyHeader& header, const std::string& path) {
+// Marks the properties the mesh is built from. For a point cloud (`withFaces` false) a face
+// element is not looked for: if the file has one, it is stepped over like any other element.
+Layout assignRoles(PlyHeader& header, const std::string& path, bool withFaces) {
   Layout layout;
   for (size_t e = 0; e < header.elements.size(); ++e) {
     PlyElement& element = header.elements[e];
-    if (element.name == "vertex" || element.name == "face") {
+    if (element.name == "vertex" || (withFaces && element.name == "face")) {
       int& slot = element.name == "vertex" ? layout.vertexElement : layout.faceElement;
       if (slot >= 0)
         fail(path, element.headerLine, "header", "second '" + element.name + "' element; expected only one");
@@ -526,6 +527,7 @@ Layout assignRoles(PlyHeader& header, const std::string& path) {
     }
   }
 
+  if (!withFaces) return layout;
   if (layout.faceElement < 0)
     fail(path, 0, "header", "no 'element face' in the header; expected faces (a point cloud is not a surface)");
   PlyElement& faces = header.elements[size_t(layout.faceElement)];
@@ -572,7 +574,8 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
   reserveForFilling(mesh.positions, size_t(vertexCount));
   if (layout.hasNormals) reserveForFilling(mesh.normals.values, size_t(vertexCount));
   if (layout.hasUvs) reserveForFilling(mesh.uvs.values, size_t(vertexCount));
-  const unsigned long long faceCount = header.elements[size_t(layout.faceElement)].count;
+  const unsigned long long faceCount =
+      layout.faceElement < 0 ? 0 : header.elements[size_t(layout.faceElement)].count;
   reserveForFilling(mesh.faceSizes, size_t(faceCount));
   // A guess at the corner count, capped by what the file could hold.
   reserveForFilling(mesh.faceIndices, size_t(std::min<unsigned long long>(faceCount * 3, source.bytesLeft())));
@@ -632,11 +635,13 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
 
 }  // namespace
 
-PolygonMesh readPly(const std::string& path) {
+namespace {
+
+PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
   const FileBytes file(path);
   const std::string_view text = file.view();
   PlyHeader header = parseHeader(text, path);
-  const Layout layout = assignRoles(header, path);
+  const Layout layout = assignRoles(header, path, withFaces);
   checkCountsAgainstFileSize(header, text.size() - header.bodyOffset, path);
 
   PolygonMesh mesh;
@@ -648,6 +653,18 @@ PolygonMesh readPly(const std::string& path) {
     readBody(source, header, layout, mesh);
   }
   return mesh;
+}
+
+}  // namespace
+
+PolygonMesh readPly(const std::string& path) { return readPlyFile(path, true); }
+
+PointCloud readPlyPoints(const std::string& path) {
+  PolygonMesh vertices = readPlyFile(path, false);
+  PointCloud cloud;
+  cloud.positions = std::move(vertices.positions);
+  cloud.normals = std::move(vertices.normals.values);
+  return cloud;
 }
 
 }  // namespace geri::meshio

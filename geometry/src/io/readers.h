@@ -4,6 +4,7 @@
 
 #include "geri/core/error.h"
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/point_cloud.h"
 
 #include <cstddef>
 #include <memory>
@@ -19,6 +20,10 @@ PolygonMesh readObj(const std::string& path);
 PolygonMesh readPly(const std::string& path);
 PolygonMesh readOff(const std::string& path);
 PolygonMesh readGltf(const std::string& path, bool binary);
+// The vertices alone, for point clouds (readPointCloud): PLY's vertex element (a face element,
+// if any, skipped) and OBJ's 'v' and 'vn' lines (normals only when there is one per 'v').
+PointCloud readPlyPoints(const std::string& path);
+PointCloud readObjPoints(const std::string& path);
 
 // The whole file's bytes, read into memory (not mapped: see read_mesh.cpp), for the readers
 // that parse from memory. Throws InputError when it cannot be opened or read.
