@@ -24,7 +24,9 @@ add_library(geri_geometry STATIC
   src/curvature_affine.cpp
   src/curvature_affine_fit.cpp
   src/displace.cpp
+  src/point_kd_tree.cpp
+  src/reconstruct.cpp
 )
 target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb)
+target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb nanoflann::nanoflann)
 geri_target_defaults(geri_geometry)
