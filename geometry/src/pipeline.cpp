@@ -1,5 +1,7 @@
 #include "geri/geometry/pipeline.h"
 
+#include "geri/core/error.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +46,15 @@ struct Describe {
     if (o.edgeLength > 0) what += ", edges to " + formatNumber(o.edgeLength);
     return what + ")";
   }
+  std::string operator()(const ReconstructOp& op) const {
+    const ReconstructOptions& o = op.options;
+    std::string what = schemeName(o.scheme);
+    what += o.levels > 0                ? ", " + std::to_string(o.levels) + (o.levels == 1 ? " level" : " levels")
+            : !std::isnan(o.resolution) ? ", resolution " + formatNumber(o.resolution)
+                                        : "";
+    if (o.targetFaces > 0) what += ", " + std::to_string(o.targetFaces) + " faces";
+    return "reconstruct (" + what + ")";
+  }
   std::string operator()(const CurvatureOp& op) const {
     const CurvatureOptions& o = op.options;
     std::string what = o.method == PrincipalCurvatureMethod::Fit ? "fit, " + std::to_string(o.rings) + "-ring" : "tensor";
@@ -73,7 +84,28 @@ struct Run {
     details = text;
     return annotated;
   }
+  PolygonMesh operator()(const ReconstructOp&, const PolygonMesh&) const {
+    throw InputError(SourceLocation{source, 0, 0, "reconstruct"},
+                     "reconstruct makes a surface from a point cloud and cannot run on a mesh; it must be the first "
+                     "geometry op of an object given by \"points\"");
+  }
 };
+
+// The reconstruct stage, timed and reported like the others.
+PolygonMesh runReconstruct(const PointCloud& cloud, const ReconstructOp& op, const std::string& source,
+                           std::vector<StageReport>* reports) {
+  const auto start = std::chrono::steady_clock::now();
+  StageReport report;
+  report.op = Describe{}(op);
+  ReconstructStats stats;
+  PolygonMesh mesh = reconstruct(cloud, op.options, source, &stats);
+  report.facesIn = 0;
+  report.facesOut = mesh.faceCount();
+  report.details = std::to_string(cloud.size()) + " points; " + stats.summary();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (reports) reports->push_back(report);
+  return mesh;
+}
 
 }  // namespace
 
@@ -84,6 +116,7 @@ std::string geometryOpName(const GeometryOp& op) {
     if constexpr (std::is_same_v<T, SimplifyOp>) return "simplify";
     if constexpr (std::is_same_v<T, CurvatureOp>) return "curvature";
     if constexpr (std::is_same_v<T, DisplaceOp>) return "displace";
+    if constexpr (std::is_same_v<T, ReconstructOp>) return "reconstruct";
     return "?";
   }, op);
 }
@@ -105,6 +138,17 @@ PolygonMesh runGeometryPipeline(PolygonMesh mesh, const std::vector<GeometryOp>&
     if (reports) reports->push_back(report);
   }
   return mesh;
+}
+
+PolygonMesh runGeometryPipeline(const PointCloud& cloud, const std::vector<GeometryOp>& ops, const std::string& source,
+                                std::vector<StageReport>* reports) {
+  const ReconstructOp* first = ops.empty() ? nullptr : std::get_if<ReconstructOp>(&ops.front());
+  if (!first)
+    throw InputError(SourceLocation{source, 0, 0, ""},
+                     "a point cloud needs a reconstruct op first to become a surface; got " +
+                         (ops.empty() ? std::string("no ops") : "\"" + geometryOpName(ops.front()) + "\""));
+  PolygonMesh mesh = runReconstruct(cloud, *first, source, reports);
+  return runGeometryPipeline(std::move(mesh), std::vector<GeometryOp>(ops.begin() + 1, ops.end()), source, reports);
 }
 
 }  // namespace geri

@@ -124,8 +124,10 @@ CleanCloud cleanCloud(const std::vector<Vec3f>& positions, bool removeOutliers) 
   return clean;
 }
 
-// The cube centred on `centre` with half side `half`, facing outwards: six quads, or twelve
-// triangles for Loop; and its 12 edges as sharp creases.
+// The cube centred on `centre` with half side `half`, facing outwards, and its 12 edges as sharp
+// creases: six quads, or for Loop each quad cut into four triangles about its centre. (Two
+// triangles per quad leave corners of valence 3 and 4, whose triangles the umbrella operator
+// stretches to about twice the mean edge; four keep every corner at the regular valence 6.)
 PolygonMesh boundingCube(const Vec3f& centre, float half, bool triangles, std::vector<Crease>& creases) {
   PolygonMesh cube;
   for (int i = 0; i < 8; ++i)
@@ -134,8 +136,13 @@ PolygonMesh boundingCube(const Vec3f& centre, float half, bool triangles, std::v
   const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
     if (triangles) {
-      cube.faceSizes.insert(cube.faceSizes.end(), {3, 3});
-      cube.faceIndices.insert(cube.faceIndices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+      const auto middle = uint32_t(cube.positions.size());
+      cube.positions.push_back(0.25f * (cube.positions[q[0]] + cube.positions[q[1]] + cube.positions[q[2]] +
+                                        cube.positions[q[3]]));
+      for (int k = 0; k < 4; ++k) {
+        cube.faceSizes.push_back(3);
+        cube.faceIndices.insert(cube.faceIndices.end(), {q[k], q[(k + 1) % 4], middle});
+      }
     } else {
       cube.faceSizes.push_back(4);
       cube.faceIndices.insert(cube.faceIndices.end(), {q[0], q[1], q[2], q[3]});

@@ -149,6 +149,35 @@ DisplaceOp readDisplace(const detail::Node& node) {
   return op;
 }
 
+ReconstructOp readReconstruct(const detail::Node& node) {
+  detail::ObjectReader o(node, keysOf(specOf("reconstruct")));
+  o.finish();
+  ReconstructOp op;
+  ReconstructOptions& r = op.options;
+  if (auto v = o.optional("scheme"))
+    r.scheme = v->choice({"catmull-clark", "loop"}, "scheme") == "loop" ? SubdivisionScheme::Loop
+                                                                        : SubdivisionScheme::CatmullClark;
+  if (auto v = o.optional("levels")) r.levels = int(v->integer(1, 8));
+  if (auto v = o.optional("resolution")) {
+    if (r.levels > 0) v->fail("give \"levels\" or \"resolution\", not both");
+    r.resolution = v->number();
+    if (!(r.resolution > 0)) v->fail("expected a length > 0 (object units), or leave it out to follow the point spacing");
+  }
+  if (auto v = o.optional("mu")) {
+    r.mu = v->number(0, 1);
+    if (!(r.mu > 0)) v->fail("mu must be > 0: without attraction nothing moves onto the cloud");
+  }
+  if (auto v = o.optional("lambda")) r.lambda = v->number(0, 1);
+  if (auto v = o.optional("tolerance")) {
+    r.tolerance = v->number(0, 1);
+    if (!(r.tolerance > 0)) v->fail("tolerance must be > 0");
+  }
+  if (auto v = o.optional("max_iterations")) r.maxIterations = int(v->integer(1, 100000));
+  if (auto v = o.optional("target_faces")) r.targetFaces = size_t(v->integer(0, int64_t(1) << 40));
+  if (auto v = o.optional("keep_outliers")) r.removeOutliers = !v->boolean();
+  return op;
+}
+
 }  // namespace
 
 const std::vector<GeometryOpSpec>& geometryOpSpecs() {
@@ -185,6 +214,17 @@ const std::vector<GeometryOpSpec>& geometryOpSpecs() {
         {"offset", Kind::Number, "added to the scaled height (default 0)"},
         {"edge_length", Kind::Number, "refine until no displaced edge is longer (object units; default: no refinement)"},
         {"edge_pixels", Kind::Number, "in a scene: refine until no displaced edge spans more pixels at the camera"}}},
+      {"reconstruct",
+       "a closed surface from a point cloud by shrink wrapping a subdivided bounding cube",
+       {{"scheme", Kind::String, "loop (default) or catmull-clark: how the cube is subdivided"},
+        {"levels", Kind::Integer, "subdivision levels of the cube, 1..8 (default: from resolution)"},
+        {"resolution", Kind::Number, "mean edge length aimed at (object units; default 2 x the mean point spacing)"},
+        {"mu", Kind::Number, "attraction to the nearest point per iteration, 0 < mu <= 1 (default 0.5)"},
+        {"lambda", Kind::Number, "tangential relaxation per iteration, 0..1 (default 0.3)"},
+        {"tolerance", Kind::Number, "settled when the RMS move falls below this x the bounding-box diagonal (default 1e-4)"},
+        {"max_iterations", Kind::Integer, "iterations per subdivision level at most (default 200)"},
+        {"target_faces", Kind::Integer, "simplify the result to this many faces (default 0: no simplification)"},
+        {"keep_outliers", Kind::Boolean, "wrap every point: do not drop isolated ones first (default false)"}}},
   };
   return specs;
 }
@@ -201,6 +241,7 @@ GeometryOp readGeometryOp(const Node& node) {
   if (op == "simplify") return readSimplify(node);
   if (op == "curvature") return readCurvature(node);
   if (op == "displace") return readDisplace(node);
+  if (op == "reconstruct") return readReconstruct(node);
   return readSubdivide(node);
 }
 

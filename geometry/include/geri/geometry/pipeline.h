@@ -7,6 +7,8 @@
 #include "geri/geometry/displace.h"
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/point_cloud.h"
+#include "geri/geometry/reconstruct.h"
 #include "geri/geometry/simplify.h"
 #include "geri/geometry/subdivide.h"
 
@@ -35,9 +37,16 @@ struct DisplaceOp {
   DisplaceOptions options;
 };
 
-using GeometryOp = std::variant<SubdivideOp, SimplifyOp, CurvatureOp, DisplaceOp>;
+// Makes a mesh from a point cloud (reconstruct.h): only as the first op of a pipeline that
+// starts from a cloud.
+struct ReconstructOp {
+  ReconstructOptions options;
+};
 
-// The name of an op as the scene file writes it ("subdivide", "simplify", "curvature", "displace").
+using GeometryOp = std::variant<SubdivideOp, SimplifyOp, CurvatureOp, DisplaceOp, ReconstructOp>;
+
+// The name of an op as the scene file writes it ("subdivide", "simplify", "curvature", "displace",
+// "reconstruct").
 std::string geometryOpName(const GeometryOp& op);
 
 // What one stage did, for the face count and time printed per stage.
@@ -54,7 +63,13 @@ struct StageReport {
 PolygonMesh prepareMesh(const PolygonMesh& mesh, const std::string& source, MeshValidation* validation = nullptr);
 
 // Runs `ops` on `mesh` in order. `source` names the mesh in errors. Appends one report per stage.
+// A ReconstructOp among them is an InputError: it takes a point cloud, not a mesh.
 PolygonMesh runGeometryPipeline(PolygonMesh mesh, const std::vector<GeometryOp>& ops, const std::string& source,
+                                std::vector<StageReport>* reports = nullptr);
+
+// The same from a point cloud: ops[0] must be a ReconstructOp (InputError otherwise), the rest
+// run on the mesh it makes. Its report's details hold the distances to the cloud.
+PolygonMesh runGeometryPipeline(const PointCloud& cloud, const std::vector<GeometryOp>& ops, const std::string& source,
                                 std::vector<StageReport>* reports = nullptr);
 
 }  // namespace geri

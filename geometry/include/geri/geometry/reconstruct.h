@@ -23,9 +23,12 @@ struct ReconstructOptions {
   int levels = 0;
   double resolution = NAN;
   // v ← v + mu·(x − v) + lambda·L_t(v): x the nearest cloud point, L_t the tangential part of
-  // the umbrella operator. 0 < mu ≤ 1, 0 ≤ lambda ≤ 1.
+  // the umbrella operator. 0 < mu ≤ 1, 0 ≤ lambda ≤ 1. A smaller lambda keeps vertices nearer
+  // their points (a closer surface), a larger one spreads them into rounder triangles: on the
+  // test shapes lambda 0.2 / 0.3 / 0.5 gave Hausdorff distances of about 0.4 / 0.6 / 1.2 % of
+  // the size and least triangle qualities of about 0.001 / 0.05 / 0.03–0.25.
   double mu = 0.5;
-  double lambda = 0.5;
+  double lambda = 0.3;
   // A level has settled when the root mean square of one iteration's vertex moves falls below
   // tolerance × the cloud's bounding-box diagonal; at most maxIterations iterations per level.
   double tolerance = 1e-4;
