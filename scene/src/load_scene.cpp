@@ -5,6 +5,7 @@
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
+#include "geri/geometry/point_cloud.h"
 #include "geri/geometry/shapes.h"
 #include "gltf_import.h"
 #include "geometry_ops_internal.h"
@@ -597,7 +598,7 @@ class SceneLoader {
     std::set<std::string> names;
     for (size_t i = 0; i < node.size(); ++i) {
       const Node objNode = node.element(i);
-      ObjectReader o(objNode, {"name", "material", "mesh", "shape", "transform", "geometry", "animation"});
+      ObjectReader o(objNode, {"name", "material", "mesh", "shape", "points", "transform", "geometry", "animation"});
       o.finish();
       Object object;
       const Node nameNode = o.get("name");
@@ -617,14 +618,19 @@ class SceneLoader {
       }
       object.placement.layers.push_back(placement);
       if (auto m = o.optional("material")) object.material = materialFor(*m);
-      if (o.has("mesh") == o.has("shape")) objNode.fail("an object needs exactly one of \"mesh\" or \"shape\"");
+      if (int(o.has("mesh")) + int(o.has("shape")) + int(o.has("points")) != 1)
+        objNode.fail("an object needs exactly one of \"mesh\", \"shape\" or \"points\"");
 
       PolygonMesh shapeMesh;
       const PolygonMesh* source = nullptr;
       std::string meshPath;
+      PointCloud cloud;
       if (auto m = o.optional("mesh")) {
         meshPath = resolve(m->nonEmptyString());
         source = &meshFile(*m, meshPath, scene.warnings);
+      } else if (auto p = o.optional("points")) {
+        meshPath = resolve(p->nonEmptyString());
+        cloud = pointsFile(*p, meshPath);
       } else {
         const Node shape = o.get("shape");
         shape.expectObject();
@@ -668,7 +674,12 @@ class SceneLoader {
         if (object.kind == ShapeKind::Sphere && g->size() > 0)
           g->fail("a sphere is exact and takes no geometry operations; use a mesh");
         if (object.kind == ShapeKind::Curve && g->size() > 0) g->fail("a curve takes no geometry operations");
-        for (size_t k = 0; k < g->size(); ++k) ops.push_back(detail::readGeometryOp(g->element(k)));
+        for (size_t k = 0; k < g->size(); ++k) {
+          ops.push_back(detail::readGeometryOp(g->element(k)));
+          if (std::holds_alternative<ReconstructOp>(ops.back()) && (k > 0 || !o.has("points")))
+            g->element(k).fail("reconstruct makes a surface from \"points\": it must be the first op of an object "
+                               "given by \"points\", not of one with a mesh or shape");
+        }
         for (GeometryOp& op : ops)
           if (auto* d = std::get_if<DisplaceOp>(&op); d && d->options.edgePixels > 0)
             d->options.pixelsBetween = pixelMeasure(scene, object.worldFromObject);
@@ -679,7 +690,13 @@ class SceneLoader {
         if (object.material < 0) objNode.fail("missing required key \"material\"");
       } else {
         PolygonMesh processed;
-        if (!ops.empty()) {
+        // A point cloud becomes a surface first: with the defaults when the list does not say how.
+        if (o.has("points") && (ops.empty() || !std::holds_alternative<ReconstructOp>(ops.front())))
+          ops.insert(ops.begin(), ReconstructOp{});
+        if (o.has("points")) {
+          processed = runPipeline(objNode, cloud, ops, meshPath, object.name, scene);
+          source = &processed;
+        } else if (!ops.empty()) {
           processed = runPipeline(objNode, *source, ops, meshPath.empty() ? file_ : meshPath, object.name, scene);
           source = &processed;
         }
@@ -720,8 +737,19 @@ class SceneLoader {
     };
   }
 
-  // The object's geometry ops on its object-space mesh, stage by stage into the scene's report.
-  PolygonMesh runPipeline(const Node& objNode, const PolygonMesh& mesh, const std::vector<GeometryOp>& ops,
+  // A point cloud file (objects[i].points), read for the reconstruct op.
+  PointCloud pointsFile(const Node& node, const std::string& path) {
+    try {
+      return readPointCloud(path);
+    } catch (const InputError& e) {
+      throw InputError(e.where(), e.problem() + " (points of " + node.path() + " in " + file_ + ")");
+    }
+  }
+
+  // The object's geometry ops on its object-space mesh (or point cloud), stage by stage into the
+  // scene's report.
+  template <class Input>
+  PolygonMesh runPipeline(const Node& objNode, const Input& mesh, const std::vector<GeometryOp>& ops,
                           const std::string& source, const std::string& objectName, Scene& scene) {
     std::vector<StageReport> reports;
     PolygonMesh out;

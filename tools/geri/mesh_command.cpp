@@ -7,6 +7,7 @@
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/mesh_write.h"
 #include "geri/geometry/pipeline.h"
+#include "geri/geometry/point_cloud.h"
 #include "geri/scene/geometry_ops.h"
 
 #include <nlohmann/json.hpp>
@@ -123,20 +124,29 @@ std::string opAsJson(const MeshOpArguments& args, const GeometryOpSpec& spec) {
 
 int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
   const GeometryOp op = parseGeometryOpOptions(opAsJson(args, spec), "geri mesh " + spec.op);
-  const PolygonMesh input = readMesh(args.input);
-  MeshValidation validation;
-  PolygonMesh mesh = prepareMesh(input, args.input, &validation);
-  if (!args.quiet && validation.repaired())
-    std::fprintf(stderr, "geri: warning: %s: %s\n", args.input.c_str(), validation.summary().c_str());
   std::vector<StageReport> reports;
-  mesh = runGeometryPipeline(std::move(mesh), {op}, args.input, &reports);
+  PolygonMesh mesh;
+  size_t points = 0;
+  if (std::holds_alternative<ReconstructOp>(op)) {
+    const PointCloud cloud = readPointCloud(args.input);
+    points = cloud.size();
+    mesh = runGeometryPipeline(cloud, {op}, args.input, &reports);
+  } else {
+    const PolygonMesh input = readMesh(args.input);
+    MeshValidation validation;
+    mesh = prepareMesh(input, args.input, &validation);
+    if (!args.quiet && validation.repaired())
+      std::fprintf(stderr, "geri: warning: %s: %s\n", args.input.c_str(), validation.summary().c_str());
+    mesh = runGeometryPipeline(std::move(mesh), {op}, args.input, &reports);
+  }
   if (mesh.normals.empty()) computeVertexNormals(mesh);  // as the renderer would shade it
   MeshWriteOptions writeOptions;
   writeOptions.binary = !args.ascii;
   writeMesh(mesh, args.output, writeOptions);
   if (!args.quiet)
     for (const StageReport& r : reports) {
-      std::fprintf(stderr, "geri: %s: %zu -> %zu faces in %.3f s; wrote %s\n", r.op.c_str(), r.facesIn, r.facesOut,
+      const std::string in = points ? std::to_string(points) + " points" : std::to_string(r.facesIn);
+      std::fprintf(stderr, "geri: %s: %s -> %zu faces in %.3f s; wrote %s\n", r.op.c_str(), in.c_str(), r.facesOut,
                    r.seconds, args.output.c_str());
       if (!r.details.empty()) std::fprintf(stderr, "geri: %s: %s\n", r.op.c_str(), r.details.c_str());
     }
@@ -162,7 +172,9 @@ std::function<int()> addMeshCommand(CLI::App& app) {
     args->op = spec.op;
     CLI::App* cmd = mesh->add_subcommand(spec.op, "Apply the '" + spec.op + "' op (" + spec.help +
                                                       ") as a scene object's \"geometry\" list would");
-    cmd->add_option("input", args->input, "Input mesh (OBJ, PLY, OFF, glTF/GLB)")->required();
+    const bool fromPoints = spec.op == "reconstruct";
+    cmd->add_option("input", args->input, fromPoints ? "Input point cloud (PLY, OBJ)" : "Input mesh (OBJ, PLY, OFF, glTF/GLB)")
+        ->required();
     cmd->add_option("output", args->output, "Output mesh (OBJ, PLY, OFF)")->required();
     for (const GeometryOpParameter& p : spec.parameters) {
       const std::string flag = "--" + dashed(p.key);
