@@ -27,6 +27,7 @@ add_executable(geri_tests
   geometry/test_surface_compare.cpp
   geometry/test_curvature.cpp
   geometry/test_displace.cpp
+  geometry/test_reconstruct.cpp
   test_compare.cpp
   compare/test_flip.cpp
 )
@@ -36,7 +37,7 @@ target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 geri_target_defaults(geri_tests)
 
-foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf render_limits hostile_input curves)
+foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf render_limits hostile_input curves reconstruct)
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()

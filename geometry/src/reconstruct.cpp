@@ -16,10 +16,12 @@
 //
 // Outliers: a point whose distance to its kOutlierNeighbours-th nearest neighbour is more than
 // kOutlierRatio times the median of the same distance over those neighbours stands apart from
-// whatever surface is near it. The test is local, so a sparsely sampled region, whose points
-// all have far neighbours, is not taken for outliers. Points kept that lie off the surface pull
-// the vertices near them out into spikes: the attraction takes every vertex to its nearest
-// point, and the relaxation is tangential.
+// whatever surface is near it (a local test, so a sparsely sampled region, whose points all
+// have far neighbours, is not taken for outliers), and so does one whose distance is more than
+// kOutlierGlobalRatio times the median over the cloud. Points kept that lie off the surface pull
+// the vertices near them out into tents: the attraction takes every vertex to its nearest
+// point, and the relaxation is tangential; shared claims (kSharedClaims) keep the tent's faces
+// from collapsing onto the point.
 #include "geri/geometry/reconstruct.h"
 
 #include "geri/core/error.h"
@@ -53,7 +55,18 @@ constexpr double kCubeMargin = 0.1;
 constexpr int kStartLevel = 2;
 constexpr int kMaxLevels = 8;
 constexpr size_t kOutlierNeighbours = 8;
-constexpr double kOutlierRatio = 3.0;
+constexpr double kOutlierRatio = 2.0;
+// ... or more than kOutlierGlobalRatio times the median of that distance over the whole cloud:
+// a few outliers together far from the surface are each other's neighbours, and the local
+// test alone keeps them. A region sampled up to kOutlierGlobalRatio² times more sparsely than
+// the median is still kept.
+constexpr double kOutlierGlobalRatio = 5.0;
+// A cloud point that is the nearest of more than kSharedClaims vertices pulls each of them with
+// kSharedClaims / (their number) of the attraction: far from the surface (an outlier kept, a
+// gap in the sampling) a whole patch of vertices would otherwise shrink onto one point into
+// faces of zero area. With about as many vertices as points, a point is rarely the nearest of
+// more than two or three.
+constexpr uint32_t kSharedClaims = 4;
 // Sharpness of an infinitely sharp crease in OpenSubdiv.
 constexpr float kSharpCrease = 10.0f;
 
@@ -100,13 +113,16 @@ CleanCloud cleanCloud(const std::vector<Vec3f>& positions, bool removeOutliers) 
     }
   });
   std::vector<char> outlier(n, 0);
+  std::vector<float> sorted = kthDistance;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const float globalLimit = float(kOutlierGlobalRatio) * sorted[n / 2];
   if (removeOutliers && k > 0)
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
       std::array<float, kOutlierNeighbours> around;
       for (size_t i = r.begin(); i < r.end(); ++i) {
         for (size_t j = 0; j < k; ++j) around[j] = kthDistance[neighbours[i * k + j]];
         std::nth_element(around.begin(), around.begin() + k / 2, around.begin() + k);
-        outlier[i] = kthDistance[i] > kOutlierRatio * around[k / 2];
+        outlier[i] = kthDistance[i] > kOutlierRatio * around[k / 2] || kthDistance[i] > globalLimit;
       }
     });
   CleanCloud clean;
@@ -195,17 +211,26 @@ WrapResult wrap(PolygonMesh& mesh, const PointKdTree& tree, const ReconstructOpt
   const OneRings rings = oneRings(mesh);
   const size_t n = mesh.positions.size();
   std::vector<Vec3f> next(n);
+  std::vector<uint32_t> nearest(n), claims(tree.size(), 0);
   WrapResult result;
   const float mu = float(options.mu), lambda = float(options.lambda);
   while (result.iterations < options.maxIterations) {
     computeVertexNormals(mesh);
     const std::vector<Vec3f>& normals = mesh.normals.values;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t v = r.begin(); v < r.end(); ++v) nearest[v] = tree.nearest(mesh.positions[v]).index;
+    });
+    for (uint32_t i : nearest) ++claims[i];
     const double squaredMoves = tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, n, 512), 0.0,
         [&](const tbb::blocked_range<size_t>& r, double sum) {
           for (size_t v = r.begin(); v < r.end(); ++v) {
             const Vec3f p = mesh.positions[v];
-            const Vec3f attraction = tree.points()[tree.nearest(p).index] - p;
+            // A point that is the nearest of many vertices shares its pull among them (see
+            // kSharedClaims), so they cannot all collapse onto it.
+            const uint32_t claimed = claims[nearest[v]];
+            const float share = claimed > kSharedClaims ? float(kSharedClaims) / float(claimed) : 1.0f;
+            const Vec3f attraction = share * (tree.points()[nearest[v]] - p);
             Vec3f centroid(0.0f);
             const uint32_t first = rings.offsets[v], last = rings.offsets[v + 1];
             for (uint32_t i = first; i < last; ++i) centroid += mesh.positions[rings.neighbours[i]];
@@ -218,6 +243,7 @@ WrapResult wrap(PolygonMesh& mesh, const PointKdTree& tree, const ReconstructOpt
           return sum;
         },
         std::plus<double>());
+    for (uint32_t i : nearest) claims[i] = 0;
     mesh.positions.swap(next);
     ++result.iterations;
     if (std::sqrt(squaredMoves / double(n)) < settledMove) {
