@@ -18,6 +18,7 @@ function(geri_cli_render name scene)
 endfunction()
 geri_cli_render(showcase ${CMAKE_SOURCE_DIR}/scenes/showcase.json --resolution 96x54 --spp 2)
 geri_cli_render(cornell ${CMAKE_SOURCE_DIR}/scenes/spheres.json --resolution 64x48 --spp 1 --threads 1)
+geri_cli_render(reconstruct ${CMAKE_SOURCE_DIR}/scenes/reconstruct.json --resolution 64x32 --spp 1)
 
 # Bad input: non-zero exit, one message matching the pattern, and no output file.
 function(geri_cli_bad name scene pattern)
@@ -92,6 +93,26 @@ geri_cli_mesh_bad(curvature-to-obj "bunny.obj: per-vertex attributes \\(mean_cur
 geri_cli_mesh_bad(curvature-rings "rings: value 3 is out of range; expected 1 to 2"
                   curvature ${MESHES}/bunny.off ${CLI_OUT}/never.ply --rings 3)
 geri_cli_bad(unwritable-legend ${BAD}/unwritable-legend.json "legend.png")
+
+# geri mesh reconstruct: a surface from the shipped bunny cloud, and clouds it refuses (exit 1,
+# one message, no output).
+set(CLOUDS ${CMAKE_SOURCE_DIR}/scenes/points)
+add_test(NAME cli.mesh.reconstruct COMMAND geri mesh reconstruct ${CLOUDS}/bunny-cloud.ply ${CLI_OUT}/bunny-wrapped.ply
+                                           --levels 3 --target-faces 1000)
+set_tests_properties(cli.mesh.reconstruct PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+  "reconstruct \\(loop, 3 levels, 1000 faces\\): 4000 points -> 1000 faces.*cloud to surface max [0-9.e-]+, RMS")
+function(geri_cli_reconstruct_bad name in pattern)
+  add_test(NAME cli.mesh.reconstruct-bad.${name}
+    COMMAND ${CMAKE_COMMAND} -DGERI=$<TARGET_FILE:geri> -DOP=reconstruct -DIN=${in} -DOUT=${CLI_OUT}/never-${name}.ply
+            "-DPATTERN=${pattern}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_mesh_failure.cmake)
+  set_tests_properties(cli.mesh.reconstruct-bad.${name} PROPERTIES LABELS cli)
+endfunction()
+geri_cli_reconstruct_bad(empty ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/empty.ply
+                         "empty.ply: vertex element: the file holds no points; expected a point cloud")
+geri_cli_reconstruct_bad(nan ${CMAKE_CURRENT_SOURCE_DIR}/data/hostile/nan-vertex.ply "nan-vertex.ply: vertex 5: property 'y' is NaN")
+geri_cli_reconstruct_bad(mesh-format ${MESHES}/bunny.off "bunny.off: unsupported point cloud file extension '.off'")
+geri_cli_mesh_bad(reconstruct-scheme "--scheme: unknown scheme \"butterfly\"; expected one of \"catmull-clark\", \"loop\""
+                  reconstruct ${CLOUDS}/bunny-cloud.ply ${CLI_OUT}/never.ply --scheme butterfly)
 
 # Animation sequences: bit-identical frames however the range is split, and --resume.
 add_test(NAME cli.sequence COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sequence.sh $<TARGET_FILE:geri>

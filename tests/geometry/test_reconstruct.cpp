@@ -8,12 +8,15 @@
 #include "geri/geometry/pipeline.h"
 #include "geri/geometry/point_cloud.h"
 #include "geri/geometry/reconstruct.h"
+#include "geri/scene/load_scene.h"
 
 #include "../../geometry/src/point_kd_tree.h"
 #include "../../geometry/src/surface_compare_internal.h"
 #include "../scratch_dir.h"
 
 #include <doctest/doctest.h>
+
+#include <filesystem>
 
 #include <algorithm>
 #include <cmath>
@@ -530,6 +533,62 @@ TEST_CASE("bad point cloud files: one message naming the file and the element") 
         dir.path("missing.ply") + ": point cloud file does not exist; expected a path to an existing PLY or OBJ file");
   CHECK(readError(dir.write("cloud.xyz", "0 0 0\n")) ==
         dir.path("cloud.xyz") + ": unsupported point cloud file extension '.xyz'; expected .ply or .obj (case-insensitive)");
+}
+
+// A scene whose objects are given as JSON text, beside a copy of the shipped bunny cloud.
+std::string sceneWith(const std::string& objects) {
+  return R"({"camera": {"position": [0, 0.1, 0.6], "look_at": [0, 0.1, 0]},
+             "materials": {"m": {}}, "objects": [)" + objects + "]}";
+}
+
+std::string sceneError(const geri::test::ScratchDir& dir, const std::string& objects) {
+  try {
+    geri::loadSceneFromText(sceneWith(objects), dir.path("scene.json"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST_CASE("scenes: an object given by points is reconstructed, with the defaults if no op says how") {
+  geri::test::ScratchDir dir;
+  std::filesystem::copy_file(GERI_SOURCE_DIR "/scenes/points/bunny-cloud.ply", dir.path("bunny.ply"));
+  const geri::Scene scene = geri::loadSceneFromText(
+      sceneWith(R"({"name": "a", "material": "m", "points": "bunny.ply",
+                    "geometry": [{"op": "reconstruct", "levels": 3, "target_faces": 500}, {"op": "subdivide", "scheme": "loop"}]},
+                   {"name": "b", "material": "m", "points": "bunny.ply"})"),
+      dir.path("scene.json"));
+  REQUIRE(scene.objects.size() == 2);
+  CHECK(scene.objects[0].mesh.triangleCount() == 4 * 500);
+  REQUIRE(scene.geometryStages.size() == 3);
+  CHECK(scene.geometryStages[0].report.op == "reconstruct (loop, 3 levels, 500 faces)");
+  CHECK(contains(scene.geometryStages[0].report.details, "cloud to surface max"));
+  CHECK(scene.geometryStages[1].report.op == "subdivide (loop, 1 level)");
+  CHECK(scene.geometryStages[2].object == "b");
+  CHECK(scene.geometryStages[2].report.op == "reconstruct (loop)");
+  CHECK(scene.objects[1].mesh.triangleCount() > 1000);
+  CHECK(scene.objects[1].mesh.normals.size() == scene.objects[1].mesh.positions.size());
+}
+
+TEST_CASE("scenes: reconstruct only first and only on points; keys checked; bad cloud files named") {
+  geri::test::ScratchDir dir;
+  std::filesystem::copy_file(GERI_SOURCE_DIR "/scenes/points/bunny-cloud.ply", dir.path("bunny.ply"));
+  const std::string mesh = GERI_TEST_DATA_DIR "/meshes/bunny.off";
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "mesh": ")" + mesh + R"(", "geometry": [{"op": "reconstruct"}]})"),
+                 "objects[0].geometry[0]: reconstruct makes a surface from \"points\": it must be the first op of an object given by \"points\""));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "bunny.ply",
+                                     "geometry": [{"op": "reconstruct"}, {"op": "reconstruct"}]})"),
+                 "objects[0].geometry[1]: reconstruct makes a surface"));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "bunny.ply", "mesh": ")" + mesh + R"("})"),
+                 "an object needs exactly one of \"mesh\", \"shape\" or \"points\""));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "bunny.ply", "geometry": [{"op": "reconstruct", "lamda": 0.2}]})"),
+                 "objects[0].geometry[0].lamda: unknown key \"lamda\" (did you mean \"lambda\"?)"));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "bunny.ply", "geometry": [{"op": "reconstruct", "levels": 2, "resolution": 0.01}]})"),
+                 "give \"levels\" or \"resolution\", not both"));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "bunny.ply", "geometry": [{"op": "reconstruct", "scheme": "butterfly"}]})"),
+                 "objects[0].geometry[0].scheme"));
+  CHECK(contains(sceneError(dir, R"({"name": "a", "material": "m", "points": "nothing.ply"})"),
+                 "nothing.ply: point cloud file does not exist; expected a path to an existing PLY or OBJ file (points of objects[0].points in"));
 }
 
 }  // TEST_SUITE
