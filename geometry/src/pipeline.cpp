@@ -99,9 +99,9 @@ PolygonMesh runReconstruct(const PointCloud& cloud, const ReconstructOp& op, con
   report.op = Describe{}(op);
   ReconstructStats stats;
   PolygonMesh mesh = reconstruct(cloud, op.options, source, &stats);
-  report.facesIn = 0;
+  report.pointsIn = cloud.size();
   report.facesOut = mesh.faceCount();
-  report.details = std::to_string(cloud.size()) + " points; " + stats.summary();
+  report.details = stats.summary();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (reports) reports->push_back(report);
   return mesh;

@@ -33,7 +33,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_reduce.h>  // parallel_deterministic_reduce: the same sums on any thread count
 
 #include <algorithm>
 #include <array>
@@ -221,7 +221,7 @@ WrapResult wrap(PolygonMesh& mesh, const PointKdTree& tree, const ReconstructOpt
       for (size_t v = r.begin(); v < r.end(); ++v) nearest[v] = tree.nearest(mesh.positions[v]).index;
     });
     for (uint32_t i : nearest) ++claims[i];
-    const double squaredMoves = tbb::parallel_reduce(
+    const double squaredMoves = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<size_t>(0, n, 512), 0.0,
         [&](const tbb::blocked_range<size_t>& r, double sum) {
           for (size_t v = r.begin(); v < r.end(); ++v) {
@@ -288,7 +288,7 @@ void measure(const PolygonMesh& mesh, const PointKdTree& tree, ReconstructStats&
   const std::vector<Vec3f>& points = tree.points();
   using MaxAndSum = std::pair<double, double>;
   const auto combine = [](MaxAndSum a, MaxAndSum b) { return MaxAndSum{std::max(a.first, b.first), a.second + b.second}; };
-  const MaxAndSum toSurface = tbb::parallel_reduce(
+  const MaxAndSum toSurface = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<size_t>(0, points.size(), 1024), MaxAndSum{0, 0},
       [&](const tbb::blocked_range<size_t>& r, MaxAndSum acc) {
         for (size_t i = r.begin(); i < r.end(); ++i) {
@@ -298,7 +298,7 @@ void measure(const PolygonMesh& mesh, const PointKdTree& tree, ReconstructStats&
         return acc;
       },
       combine);
-  const MaxAndSum toCloud = tbb::parallel_reduce(
+  const MaxAndSum toCloud = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<size_t>(0, mesh.positions.size(), 1024), MaxAndSum{0, 0},
       [&](const tbb::blocked_range<size_t>& r, MaxAndSum acc) {
         for (size_t v = r.begin(); v < r.end(); ++v) {

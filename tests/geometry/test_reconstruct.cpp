@@ -15,6 +15,7 @@
 #include "../scratch_dir.h"
 
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
 
 #include <filesystem>
 
@@ -360,10 +361,14 @@ TEST_CASE("levels and resolution set the mesh size") {
   CHECK(stats.meanEdge > 0.2 / std::sqrt(2.0) / 2);
 }
 
-TEST_CASE("the same cloud gives the same mesh, bit for bit") {
+TEST_CASE("the same cloud gives the same mesh, bit for bit, on one thread or all") {
   const PointCloud cloud = sampleCloud(ellipsoid({1.0f, 0.6f, 0.5f}), 2000, 6);
   const PolygonMesh a = geri::reconstruct(cloud, {}, "a");
-  const PolygonMesh b = geri::reconstruct(cloud, {}, "b");
+  PolygonMesh b;
+  {
+    const tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    b = geri::reconstruct(cloud, {}, "b");
+  }
   REQUIRE(a.positions.size() == b.positions.size());
   CHECK(std::equal(a.positions.begin(), a.positions.end(), b.positions.begin()));
   CHECK(a.faceIndices == b.faceIndices);
@@ -452,6 +457,8 @@ TEST_CASE("the pipeline: reconstruct first from a cloud, never on a mesh") {
   REQUIRE(reports.size() == 2);
   CHECK(reports[0].op == "reconstruct (loop, 3 levels)");
   CHECK(reports[0].facesOut == 24 * 64);
+  CHECK(reports[0].pointsIn == 1500);
+  CHECK(reports[0].facesIn == 0);
   CHECK(contains(reports[0].details, "cloud to surface max"));
   CHECK(reports[1].facesIn == 24 * 64);
   try {

@@ -126,10 +126,8 @@ int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
   const GeometryOp op = parseGeometryOpOptions(opAsJson(args, spec), "geri mesh " + spec.op);
   std::vector<StageReport> reports;
   PolygonMesh mesh;
-  size_t points = 0;
   if (std::holds_alternative<ReconstructOp>(op)) {
     const PointCloud cloud = readPointCloud(args.input);
-    points = cloud.size();
     mesh = runGeometryPipeline(cloud, {op}, args.input, &reports);
   } else {
     const PolygonMesh input = readMesh(args.input);
@@ -145,7 +143,7 @@ int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
   writeMesh(mesh, args.output, writeOptions);
   if (!args.quiet)
     for (const StageReport& r : reports) {
-      const std::string in = points ? std::to_string(points) + " points" : std::to_string(r.facesIn);
+      const std::string in = r.pointsIn ? std::to_string(r.pointsIn) + " points" : std::to_string(r.facesIn);
       std::fprintf(stderr, "geri: %s: %s -> %zu faces in %.3f s; wrote %s\n", r.op.c_str(), in.c_str(), r.facesOut,
                    r.seconds, args.output.c_str());
       if (!r.details.empty()) std::fprintf(stderr, "geri: %s: %s\n", r.op.c_str(), r.details.c_str());

@@ -99,10 +99,13 @@ int runRender(const RenderArguments& args) {
   checkFramePatterns(scene);
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "geri: warning: %s\n", w.c_str());
   if (!args.quiet)
-    for (const Scene::GeometryStage& g : scene.geometryStages)
-      std::fprintf(stderr, "geri: %s: %s: %zu -> %zu faces in %.3f s%s%s\n", g.object.c_str(), g.report.op.c_str(),
-                   g.report.facesIn, g.report.facesOut, g.report.seconds, g.report.details.empty() ? "" : "; ",
+    for (const Scene::GeometryStage& g : scene.geometryStages) {
+      const std::string in = g.report.pointsIn ? std::to_string(g.report.pointsIn) + " points"
+                                               : std::to_string(g.report.facesIn);
+      std::fprintf(stderr, "geri: %s: %s: %s -> %zu faces in %.3f s%s%s\n", g.object.c_str(), g.report.op.c_str(),
+                   in.c_str(), g.report.facesOut, g.report.seconds, g.report.details.empty() ? "" : "; ",
                    g.report.details.c_str());
+    }
 
   // Legends are drawn before the render, so that a missing font fails before any output.
   std::vector<std::pair<std::string, Image>> legends;

@@ -53,6 +53,7 @@ std::string geometryOpName(const GeometryOp& op);
 struct StageReport {
   std::string op;  // e.g. "subdivide (loop, 2 levels)"
   size_t facesIn = 0, facesOut = 0;
+  size_t pointsIn = 0;  // reconstruct: the cloud's points (facesIn is 0)
   double seconds = 0;
   std::string details;  // what else the stage found, e.g. curvature norms; may be empty
 };
