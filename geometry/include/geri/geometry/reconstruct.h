@@ -36,7 +36,8 @@ struct ReconstructOptions {
   // The final simplification (simplify(), QEM) to this many faces; 0: none.
   size_t targetFaces = 0;
   // Drop isolated points before wrapping (see reconstruct.cpp: a point whose distance to its
-  // kOutlierNeighbours-th neighbour is kOutlierRatio times that of its neighbours).
+  // 8th nearest neighbour is more than twice the median of that distance among those
+  // neighbours, or more than five times its median over the cloud).
   bool removeOutliers = true;
 };
 
