@@ -133,11 +133,12 @@ std::vector<fs::path> filesIn(const fs::path& dir) {
 TEST_SUITE("geometry_cache") {
   TEST_CASE("an entry decodes to the mesh and reports it was made from, every field") {
     const PolygonMesh mesh = everyField();
-    CachedGeometry entry{mesh, {{"subdivide (loop, 2 levels)", 12, 192, 0.25, ""}, {"curvature (fit)", 192, 192, 0.5, "H in [0, 1]"}}};
+    CachedGeometry entry{mesh, {{"reconstruct (loop)", 0, 192, 0.25, "", 3000}, {"curvature (fit)", 192, 192, 0.5, "H in [0, 1]"}}};
     const GeometryCacheKey key = geometryCacheKey(mesh, {}, {});
     const CachedGeometry back = decodeCachedGeometry(encodeCachedGeometry(key, entry), key);
     checkSameMesh(back.mesh, mesh);
     REQUIRE(back.reports.size() == 2);
+    CHECK(back.reports[0].pointsIn == 3000);
     CHECK(back.reports[1].op == "curvature (fit)");
     CHECK(back.reports[1].facesIn == 192);
     CHECK(back.reports[1].seconds == 0.5);
@@ -192,6 +193,32 @@ TEST_SUITE("geometry_cache") {
     CHECK_FALSE(geometryCacheKey(mesh, {ops[1], ops[0]}, {}) == base);  // order
     CHECK_FALSE(geometryCacheKey(mesh, {ops[0]}, {}) == base);          // fewer ops
     CHECK_FALSE(geometryCacheKey(mesh, ops, {1.0}) == base);            // what the ops read from the scene
+  }
+
+  TEST_CASE("a point cloud and every reconstruct option are in the key") {
+    PointCloud cloud;
+    for (int i = 0; i < 20; ++i) cloud.positions.push_back(Vec3f(float(i), float(i * i % 7), float(i % 3)));
+    const std::vector<GeometryOp> ops{parsed(R"({"op": "reconstruct"})")};
+    const GeometryCacheKey base = geometryCacheKey(cloud, ops, {});
+    CHECK(geometryCacheKey(cloud, ops, {}) == base);
+    PointCloud moved = cloud;
+    moved.positions[7].z += 1e-6f;
+    CHECK_FALSE(geometryCacheKey(moved, ops, {}) == base);
+    PointCloud withNormals = cloud;
+    withNormals.normals.assign(cloud.size(), Vec3f(0, 0, 1));
+    CHECK_FALSE(geometryCacheKey(withNormals, ops, {}) == base);
+    // A cloud never keys like a mesh of the same points.
+    PolygonMesh points;
+    points.positions = cloud.positions;
+    CHECK_FALSE(geometryCacheKey(points, ops, {}) == base);
+    for (const char* json : {R"({"op": "reconstruct", "scheme": "catmull-clark"})", R"({"op": "reconstruct", "levels": 3})",
+                             R"({"op": "reconstruct", "resolution": 0.5})", R"({"op": "reconstruct", "mu": 0.25})",
+                             R"({"op": "reconstruct", "lambda": 0.1})", R"({"op": "reconstruct", "tolerance": 1e-3})",
+                             R"({"op": "reconstruct", "max_iterations": 20})", R"({"op": "reconstruct", "target_faces": 500})",
+                             R"({"op": "reconstruct", "keep_outliers": true})"}) {
+      CAPTURE(json);
+      CHECK_FALSE(geometryCacheKey(cloud, {parsed(json)}, {}) == base);
+    }
   }
 
   TEST_CASE("a displacement's texture is in the key by its values") {

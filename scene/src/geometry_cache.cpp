@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 // Bump when the entry layout changes, or when an op's output changes for the same input and
 // parameters (a fixed bug, a new attribute): every older entry then misses.
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: point-cloud inputs, reconstruct, reports' point counts
 constexpr char kMagic[8] = {'G', 'E', 'R', 'I', 'G', 'E', 'O', 'C'};
 constexpr uint32_t kByteOrderMark = 0x01020304;
 // magic, version, byte-order mark, key, payload size, checksum
@@ -165,6 +165,17 @@ void op(Sink& s, const GeometryOp& any) {
     s.value(x.edgeLength);
     s.value(x.edgePixels);  // what pixelsBetween measures comes in the key's context
     s.value(uint64_t(x.maxFaces));
+  } else if (const auto* rec = std::get_if<ReconstructOp>(&any)) {
+    const ReconstructOptions& x = rec->options;
+    s.value(int32_t(x.scheme));
+    s.value(int32_t(x.levels));
+    s.value(x.resolution);
+    s.value(x.mu);
+    s.value(x.lambda);
+    s.value(x.tolerance);
+    s.value(int32_t(x.maxIterations));
+    s.value(uint64_t(x.targetFaces));
+    s.value(uint8_t(x.removeOutliers));
   }
 }
 
@@ -173,6 +184,7 @@ void reports(Sink& s, const std::vector<StageReport>& rs) {
   for (const StageReport& r : rs) {
     s.text(r.op);
     s.value(uint64_t(r.facesIn));
+    s.value(uint64_t(r.pointsIn));
     s.value(uint64_t(r.facesOut));
     s.value(r.seconds);
     s.text(r.details);
@@ -290,6 +302,7 @@ std::vector<StageReport> readReports(Source& in) {
   for (StageReport& r : rs) {
     r.op = in.text();
     r.facesIn = size_t(in.value<uint64_t>());
+    r.pointsIn = size_t(in.value<uint64_t>());
     r.facesOut = size_t(in.value<uint64_t>());
     r.seconds = in.value<double>();
     r.details = in.text();
@@ -317,8 +330,17 @@ std::string GeometryCacheKey::hex() const {
   return s;
 }
 
-GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<GeometryOp>& ops,
-                                  const std::vector<double>& context) {
+namespace {
+
+// A point cloud as an input: its own tag first, so that it never keys like a mesh.
+void mesh(HashSink& h, const PointCloud& cloud) {
+  h.value(uint32_t(0x636c6f75));  // "clou"
+  h.array(cloud.positions);
+  h.array(cloud.normals);
+}
+
+template <class Input>
+GeometryCacheKey keyOf(const Input& input, const std::vector<GeometryOp>& ops, const std::vector<double>& context) {
   HashSink h;
   h.put(kMagic, sizeof kMagic);
   h.value(kFormatVersion);
@@ -329,6 +351,18 @@ GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<Ge
   GeometryCacheKey key;
   key.bytes = h.digest();
   return key;
+}
+
+}  // namespace
+
+GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<GeometryOp>& ops,
+                                  const std::vector<double>& context) {
+  return keyOf(input, ops, context);
+}
+
+GeometryCacheKey geometryCacheKey(const PointCloud& input, const std::vector<GeometryOp>& ops,
+                                  const std::vector<double>& context) {
+  return keyOf(input, ops, context);
 }
 
 std::string geometryCacheEntry(const GeometryCacheKey& key, const std::string& payload) {

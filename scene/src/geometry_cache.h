@@ -14,6 +14,7 @@
 
 #include "geri/geometry/mesh.h"
 #include "geri/geometry/pipeline.h"
+#include "geri/geometry/point_cloud.h"
 
 #include <array>
 #include <cstdint>
@@ -32,6 +33,9 @@ struct GeometryCacheKey {
 // The key of `ops` run on `input`. `context` holds whatever else the ops read, e.g. the camera
 // and placement a displacement's edge_pixels are measured with (empty when nothing).
 GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<GeometryOp>& ops,
+                                  const std::vector<double>& context);
+// The same for a point cloud, the input of a list that starts with reconstruct.
+GeometryCacheKey geometryCacheKey(const PointCloud& input, const std::vector<GeometryOp>& ops,
                                   const std::vector<double>& context);
 
 struct CachedGeometry {

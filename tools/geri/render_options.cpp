@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
+#include <string>
 
 namespace geri::cli {
 
@@ -71,10 +72,13 @@ void checkFramePatterns(const RenderSettings& r, const std::string& sceneFile) {
 void printLoadReport(const Scene& scene, bool quiet) {
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "geri: warning: %s\n", w.c_str());
   if (quiet) return;
-  for (const Scene::GeometryStage& g : scene.geometryStages)
-    std::fprintf(stderr, "geri: %s: %s: %zu -> %zu faces in %.3f s%s%s\n", g.object.c_str(), g.report.op.c_str(),
-                 g.report.facesIn, g.report.facesOut, g.report.seconds, g.report.details.empty() ? "" : "; ",
+  for (const Scene::GeometryStage& g : scene.geometryStages) {
+    const std::string in =
+        g.report.pointsIn ? std::to_string(g.report.pointsIn) + " points" : std::to_string(g.report.facesIn);
+    std::fprintf(stderr, "geri: %s: %s: %s -> %zu faces in %.3f s%s%s\n", g.object.c_str(), g.report.op.c_str(),
+                 in.c_str(), g.report.facesOut, g.report.seconds, g.report.details.empty() ? "" : "; ",
                  g.report.details.c_str());
+  }
 }
 
 std::string geometryCacheFolder(const RenderArguments& args, const std::string& fallback) {
