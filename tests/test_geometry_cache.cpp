@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -276,6 +277,34 @@ TEST_SUITE("geometry_cache") {
     CHECK(warning.empty());
     if (expected.normals.empty()) computeVertexNormals(expected);
     checkSameMesh(hit->mesh, expected);
+  }
+
+  TEST_CASE("a points object's reconstruction comes from the cache, with its point count") {
+    const test::ScratchDir dir;
+    std::string ply = "ply\nformat ascii 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    for (int i = 0; i < 400; ++i) {  // a Fibonacci sphere
+      const double z = 1 - (i + 0.5) / 200, r = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
+      ply += std::to_string(r * std::cos(phi)) + " " + std::to_string(r * std::sin(phi)) + " " + std::to_string(z) + "\n";
+    }
+    std::ofstream(dir.path("ball.ply")) << ply;
+    const std::string text = R"({"camera": {"position": [0, 0, 6], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+        "objects": [{"name": "ball", "material": "m", "points": "ball.ply",
+                     "geometry": [{"op": "reconstruct", "levels": 3}]}]})";
+    SceneOptions options;
+    options.geometryCache = dir.path("cache");
+    const Scene first = loadSceneFromText(text, dir.path("scene.json"), options);
+    CHECK_FALSE(allCached(first));
+    const Scene second = loadSceneFromText(text, dir.path("scene.json"), options);
+    CHECK(allCached(second));
+    REQUIRE(second.geometryStages.size() == 1);
+    CHECK(second.geometryStages[0].report.pointsIn == 400);
+    checkSameTriangles(second.objects[0].mesh, first.objects[0].mesh);
+    // Another reconstruction of the same cloud is another entry.
+    const std::string four = R"({"camera": {"position": [0, 0, 6], "look_at": [0, 0, 0]}, "materials": {"m": {}},
+        "objects": [{"name": "ball", "material": "m", "points": "ball.ply",
+                     "geometry": [{"op": "reconstruct", "levels": 2}]}]})";
+    CHECK_FALSE(allCached(loadSceneFromText(four, dir.path("scene.json"), options)));
+    CHECK(filesIn(options.geometryCache).size() == 2);
   }
 
   TEST_CASE("a changed mesh file or op parameter misses") {
