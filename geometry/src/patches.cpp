@@ -168,7 +168,16 @@ class BoundaryCurves {
 class PatchTessellator {
  public:
   PatchTessellator(const Grid& g, uint32_t patch, PolygonMesh& mesh, std::vector<uint32_t>* facePatch)
-      : g_(g), patch_(patch), mesh_(mesh), facePatch_(facePatch) {}
+      : g_(g), patch_(patch), mesh_(mesh), facePatch_(facePatch) {
+    // Faces smaller than float resolution at the patch's size are rounding noise (a patch, or a
+    // side, collapsed to a point): twice their area below (10⁻⁶·diagonal)² counts as none.
+    Vec3d lo = g[0], hi = g[0];
+    for (const Vec3d& p : g) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    minDoubleArea_ = 1e-12 * dot(hi - lo, hi - lo);
+  }
 
   void tessellate(int nu, int nv, const std::array<std::vector<uint32_t>, 4>& sides) {
     const int e0 = int(sides[0].size()) - 1, e1 = int(sides[1].size()) - 1;
@@ -256,7 +265,7 @@ class PatchTessellator {
   }
 
   // A face from its corners, leaving out repeated vertices (a collapsed side); faces left with
-  // fewer than three corners, or with no area, are dropped.
+  // fewer than three corners, or with no area to speak of, are dropped.
   void face(std::initializer_list<Corner> corners) {
     std::vector<Corner> kept;
     for (const Corner& c : corners)
@@ -266,7 +275,7 @@ class PatchTessellator {
     Vec3d area;  // Newell's normal: twice the vector area
     for (size_t i = 0; i < kept.size(); ++i)
       area += cross(Vec3d(mesh_.positions[kept[i].vertex]), Vec3d(mesh_.positions[kept[(i + 1) % kept.size()].vertex]));
-    if (!(length(area) > 0)) return;
+    if (!(length(area) > minDoubleArea_)) return;
     mesh_.faceSizes.push_back(uint32_t(kept.size()));
     for (const Corner& c : kept) {
       mesh_.faceIndices.push_back(c.vertex);
@@ -292,6 +301,7 @@ class PatchTessellator {
   PolygonMesh& mesh_;
   std::vector<uint32_t>* facePatch_;
   std::vector<uint32_t> innerIds_;
+  double minDoubleArea_ = 0;
   std::map<std::pair<double, double>, uint32_t> attributeIndex_;
 };
 

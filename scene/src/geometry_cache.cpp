@@ -227,6 +227,7 @@ class Source {
  private:
   void take(void* out, size_t size) {
     if (size > size_t(end_ - data_)) throw std::runtime_error("the file ends too early");
+    if (size == 0) return;  // an empty array's data() may be null, which memcpy may not be given
     std::memcpy(out, data_, size);
     data_ += size;
   }
