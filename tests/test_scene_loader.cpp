@@ -176,13 +176,12 @@ TEST_SUITE("scene_loader") {
 
   TEST_CASE("displace with edge_pixels refines by the camera: edges of at most that many pixels, finer near") {
     writeFile(scratch() / "ramp.pgm", std::string("P5\n2 1\n255\n") + std::string("\x00\xff", 2));
-    const Scene s = loadSceneFromText(
-        R"({"render": {"width": 64, "height": 48},
+    const std::string text = R"({"render": {"width": 64, "height": 48},
            "camera": {"position": [0, 1, 6], "look_at": [0, 0, -4], "fov_y": 40},
            "materials": {"m": {}},
            "objects": [{"name": "p", "material": "m", "shape": {"type": "plane", "size": 16},
-                        "geometry": [{"op": "displace", "texture": "ramp.pgm", "scale": 0.2, "edge_pixels": 6}]}]})",
-        (scratch() / "scene.json").string());
+                        "geometry": [{"op": "displace", "texture": "ramp.pgm", "scale": 0.2, "edge_pixels": 6}]}]})";
+    const Scene s = loadSceneFromText(text, (scratch() / "scene.json").string());
     const TriangleMesh& m = s.objects[0].mesh;
     const Vec3f eye{0, 1, 6}, forward = normalize(Vec3f(0, -1, -10));
     const float perUnit = 48 / (2 * std::tan(20 * float(M_PI) / 180));
@@ -207,13 +206,7 @@ TEST_SUITE("scene_loader") {
     // the one measured against: four times the height, edges of at most 6 of those pixels.
     SceneOptions larger;
     larger.overrideRender = [](RenderSettings& r) { r.width = 256, r.height = 192; };
-    const Scene big = loadSceneFromText(
-        R"({"render": {"width": 64, "height": 48},
-           "camera": {"position": [0, 1, 6], "look_at": [0, 0, -4], "fov_y": 40},
-           "materials": {"m": {}},
-           "objects": [{"name": "p", "material": "m", "shape": {"type": "plane", "size": 16},
-                        "geometry": [{"op": "displace", "texture": "ramp.pgm", "scale": 0.2, "edge_pixels": 6}]}]})",
-        (scratch() / "scene.json").string(), larger);
+    const Scene big = loadSceneFromText(text, (scratch() / "scene.json").string(), larger);
     CHECK(big.render.height == 192);
     double worstBig = 0;
     const TriangleMesh& mb = big.objects[0].mesh;
