@@ -132,11 +132,12 @@ std::string batchScript(const FarmArguments& a, const RenderSettings& render, co
     << "b=$((a + (chunk - 1) * step))\n"
     << "if [ \"$b\" -gt \"$last\" ]; then b=$last; fi\n"
     << "# As many threads as Slurm gave CPUs; without --cpus-per-task geri takes the CPUs it may run on.\n"
+    << "# (${threads[@]+...}: an empty array under set -u is an error in bash before 4.4.)\n"
     << "threads=()\n"
     << "if [ -n \"${SLURM_CPUS_PER_TASK:-}\" ]; then threads=(--threads \"$SLURM_CPUS_PER_TASK\"); fi\n"
     << "echo \"geri farm: array task $task of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname): frames $a-$b\"\n"
     << "exec " << shellQuoted(geri) << " render " << shellQuoted(absolutePath(a.render.scene))
-    << " --frames \"$a-$b\" --frame-step \"$step\" --resume \"${threads[@]}\" \\\n    -o " << shellQuoted(render.output)
+    << " --frames \"$a-$b\" --frame-step \"$step\" --resume ${threads[@]+\"${threads[@]}\"} \\\n    -o " << shellQuoted(render.output)
     << " --geometry-cache " << shellQuoted(cache);
   for (const std::string& option : passedRenderOptions(a.render, render)) s << " " << shellQuoted(option);
   s << "\n";
