@@ -13,13 +13,16 @@ inline const char* kSceneTextPath = "/tmp/geri-test-scenes/scene.json";
 
 inline Scene loadText(const std::string& text) { return loadSceneFromText(text, kSceneTextPath); }
 
-inline std::string loadTextError(const std::string& text) {
+// The message loading `text` as the scene file `path` fails with.
+inline std::string loadTextErrorAt(const std::string& text, const std::string& path) {
   try {
-    loadText(text);
+    loadSceneFromText(text, path);
   } catch (const InputError& e) {
     return e.what();
   }
   return "(no error)";
 }
+
+inline std::string loadTextError(const std::string& text) { return loadTextErrorAt(text, kSceneTextPath); }
 
 }  // namespace geri::test

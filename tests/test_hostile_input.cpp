@@ -3,6 +3,7 @@
 // InputError that names the file and says what is wrong and what was expected; never a crash,
 // a hang or another exception. The small files are in tests/data/hostile; the large and the
 // filesystem-dependent ones are made here, in a scratch directory.
+#include "scene_text.h"
 #include "geri/core/error.h"
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/mesh_io.h"
@@ -243,12 +244,7 @@ TEST_CASE("a scene naming a hostile mesh says which object asked for it") {
   ScratchDir dir;
   const std::string scene = R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 40},
     "objects": [{"name": "m", "mesh": ")" + hostile("truncated-binary.ply") + R"("}]})";
-  std::string message;
-  try {
-    geri::loadSceneFromText(scene, dir.path("scene.json"));
-  } catch (const InputError& e) {
-    message = e.what();
-  }
+  const std::string message = geri::test::loadTextErrorAt(scene, dir.path("scene.json"));
   INFO("message: " << message);
   CHECK(message.find("truncated-binary.ply") != std::string::npos);
   CHECK(message.find("objects[0]") != std::string::npos);
@@ -262,12 +258,7 @@ TEST_CASE("a glTF include whose embedded image overruns its buffer (found by fuz
     "images": [{"bufferView": 0, "mimeType": "image/png"}]})");
   const std::string scene = R"({"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 40},
     "include": "image.gltf"})";
-  std::string message;
-  try {
-    geri::loadSceneFromText(scene, dir.path("scene.json"));
-  } catch (const InputError& e) {
-    message = e.what();
-  }
+  const std::string message = geri::test::loadTextErrorAt(scene, dir.path("scene.json"));
   INFO("message: " << message);
   CHECK(message.find("image.gltf") != std::string::npos);
   CHECK(message.find("images[0]: buffer view 0 (bytes 0 + 100) is out of range of buffer 0 (4 bytes)") !=

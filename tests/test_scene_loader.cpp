@@ -1,3 +1,4 @@
+#include "scene_text.h"
 #include "geri/core/error.h"
 #include "geri/scene/load_scene.h"
 
@@ -30,15 +31,7 @@ void writeFile(const fs::path& p, const std::string& text) {
 }
 
 // The InputError message of loading `text` (as scene.json in the scratch folder).
-std::string loadError(const std::string& text) {
-  const std::string path = (scratch() / "scene.json").string();
-  try {
-    loadSceneFromText(text, path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string loadError(const std::string& text) { return test::loadTextErrorAt(text, (scratch() / "scene.json").string()); }
 
 const char* kGood = R"({
   "version": 1,
