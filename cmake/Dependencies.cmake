@@ -10,12 +10,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(nanoflann 1.4 CONFIG REQUIRED)  # header-only k-d tree, included in geometry/src/point_kd_tree.cpp only
 find_package(CLI11 CONFIG REQUIRED)
-find_package(fmt CONFIG REQUIRED)
 if(GERI_BUILD_TESTS)
   find_package(doctest CONFIG REQUIRED)
-endif()
-if(GERI_BUILD_BENCHMARKS)
-  find_package(benchmark CONFIG REQUIRED)
 endif()
 
 # Debian's OpenImageIO target names /usr/include/opencv4, which the package does not ship;
