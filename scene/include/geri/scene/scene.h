@@ -121,8 +121,9 @@ enum class LightType { Point, Directional, Spot, Quad, Sphere, Object };
 
 // Point, directional and spot lights deliver `intensity` (at unit distance, with inverse-square
 // falloff, for point and spot). Area lights (quad, sphere) emit radiance `intensity` from their
-// surface and are sampled `render.lightSamples` times per shading point for soft shadows; they
-// are not themselves seen by camera rays (add an emissive object for that).
+// surface and are sampled `render.lightSamples` times per shading point for soft shadows; camera
+// and secondary rays that meet one (a quad from its emitting side, a sphere from outside) before
+// any surface see its radiance, but they block no light and cast no shadow.
 struct Light {
   LightType type = LightType::Point;
   Vec3f position{0.0f};       // point, spot; the centre of a sphere light
