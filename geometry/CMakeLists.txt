@@ -10,6 +10,7 @@ add_library(geri_geometry STATIC
   src/io/read_off.cpp
   src/io/read_gltf.cpp
   src/io/gltf_layout.cpp
+  src/io/gltf_primitive.cpp
   src/io/write_mesh.cpp
   src/subdivide.cpp
   src/butterfly.cpp

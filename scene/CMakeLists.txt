@@ -8,12 +8,16 @@ add_library(geri_scene STATIC
   src/frame.cpp
   src/object_mesh.cpp
   src/gltf_import.cpp
+  src/gltf_nodes.cpp
+  src/gltf_animation.cpp
+  src/gltf_materials.cpp
+  src/gltf_lights_cameras.cpp
   src/animation_reader.cpp
   src/geometry_cache.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for
-# src/gltf_import.cpp; xxHash for the geometry cache's keys and checksums.
+# the glTF import (src/gltf_*.cpp); xxHash for the geometry cache's keys and checksums.
 target_link_libraries(geri_scene PUBLIC geri_geometry geri_animation
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF PkgConfig::XXHASH)
 geri_target_defaults(geri_scene)

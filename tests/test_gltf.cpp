@@ -1,21 +1,29 @@
 // glTF includes (scene/src/gltf_import.cpp) against closed forms: node hierarchies, animation
 // samplers, cameras, punctual lights, materials and textures, ignored features and malformed
-// files. The fixtures are in tests/data/gltf, written by make_fixtures.py there; the values they
+// files; and the same files read both ways (as an object's mesh and as an include), which share
+// one accessor and primitive reader. The fixtures are in tests/data/gltf, written by make_fixtures.py there; the values they
 // hold are restated here and every expectation is computed here from them.
 #include "geri/core/error.h"
+#include "geri/geometry/mesh_io.h"
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
 #include "scratch_dir.h"
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <optional>
 #include <string>
+#include <vector>
 
 using namespace geri;
 using geri::test::ScratchDir;
@@ -385,5 +393,278 @@ TEST_SUITE("gltf") {
     // A string, an object and an array of both are the same include.
     CHECK(loadSceneFromText(R"({"include": ")" + file + R"("})", kSceneFile).lights.size() ==
           loadSceneFromText(R"({"include": [{"file": ")" + file + R"("}]})", kSceneFile).lights.size());
+  }
+}
+
+// ---- One reader, two paths ---------------------------------------------------------------------
+// A glTF file read as an object's mesh (readMesh: the node tree flattened into one mesh) and as a
+// scene include (one object per primitive) goes through one accessor and primitive reader
+// (geri/geometry/gltf_primitive.h); the two must agree on every triangle.
+
+namespace {
+
+// One corner of a triangle as the renderer sees it; normal and uv when the mesh has them.
+struct Corner {
+  Vec3f position;
+  std::optional<Vec3f> normal;
+  std::optional<Vec2f> uv;
+};
+using Triangle = std::array<Corner, 3>;
+
+std::vector<Triangle> meshPathTriangles(const PolygonMesh& mesh) {
+  std::vector<Triangle> triangles;
+  REQUIRE_FALSE(mesh.normals.perCorner());
+  REQUIRE_FALSE(mesh.uvs.perCorner());
+  size_t corner = 0;
+  for (uint32_t size : mesh.faceSizes) {
+    REQUIRE(size == 3);
+    Triangle t;
+    for (size_t k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.faceIndices[corner + k];
+      t[k].position = mesh.positions[v];
+      if (!mesh.normals.empty()) t[k].normal = mesh.normals.values[v];
+      if (!mesh.uvs.empty()) t[k].uv = mesh.uvs.values[v];
+    }
+    triangles.push_back(t);
+    corner += 3;
+  }
+  return triangles;
+}
+
+// The still objects' triangles in world space, in object order; moving objects (in object space)
+// are counted in `moving` instead.
+std::vector<Triangle> includeTriangles(const Scene& scene, size_t& moving) {
+  std::vector<Triangle> triangles;
+  moving = 0;
+  for (const Object& object : scene.objects) {
+    const TriangleMesh& mesh = object.mesh;
+    if (object.moves()) {
+      moving += mesh.triangleCount();
+      continue;
+    }
+    for (size_t k = 0; k + 2 < mesh.triangles.size(); k += 3) {
+      Triangle t;
+      for (size_t c = 0; c < 3; ++c) {
+        const uint32_t v = mesh.triangles[k + c];
+        t[c].position = mesh.positions[v];
+        if (!mesh.normals.empty()) t[c].normal = mesh.normals[v];
+        if (!mesh.uvs.empty()) t[c].uv = mesh.uvs[v];
+      }
+      triangles.push_back(t);
+    }
+  }
+  return triangles;
+}
+
+bool near(const Vec3f& a, const Vec3f& b, float tolerance) { return length(a - b) <= tolerance; }
+
+// Whether `b` is `a` up to a cyclic turn of its corners (the same winding), with normals and uvs
+// compared where both sides have them. Positions go through float transforms composed in two
+// ways: a few ulps at the scale of the file.
+bool sameTriangle(const Triangle& a, const Triangle& b, float tolerance) {
+  for (size_t turn = 0; turn < 3; ++turn) {
+    bool same = true;
+    for (size_t c = 0; c < 3 && same; ++c) {
+      const Corner& x = a[c];
+      const Corner& y = b[(c + turn) % 3];
+      same = near(x.position, y.position, tolerance);
+      if (same && x.normal && y.normal) same = near(*x.normal, *y.normal, 1e-5f);
+      // Normalized integer uvs are flipped in float by one path and in double by the other: an ulp.
+      if (same && x.uv && y.uv) same = std::abs(x.uv->x - y.uv->x) <= 1e-6f && std::abs(x.uv->y - y.uv->y) <= 1e-6f;
+    }
+    if (same) return true;
+  }
+  return false;
+}
+
+// Loads `file` both ways and compares every triangle. Returns the mesh path's mesh.
+PolygonMesh checkBothWaysAgree(const std::string& file, float tolerance = kTolerance) {
+  INFO("file: " << file);
+  const PolygonMesh mesh = readMesh(file);
+  const Scene scene = loadInclude(file);
+  size_t moving = 0;
+  const std::vector<Triangle> fromMesh = meshPathTriangles(mesh);
+  const std::vector<Triangle> fromInclude = includeTriangles(scene, moving);
+  REQUIRE(fromMesh.size() == fromInclude.size() + moving);
+  if (moving == 0) {
+    size_t differing = 0;
+    for (size_t t = 0; t < fromMesh.size(); ++t) differing += !sameTriangle(fromMesh[t], fromInclude[t], tolerance);
+    CHECK(differing == 0);
+  }
+  return mesh;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t chunk = uint32_t(uint8_t(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 2]));
+    out += digits[(chunk >> 18) & 63];
+    out += digits[(chunk >> 12) & 63];
+    out += i + 1 < bytes.size() ? digits[(chunk >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? digits[chunk & 63] : '=';
+  }
+  return out;
+}
+
+// Little-endian bytes of plain values, for the buffers of the files written here.
+class Bytes {
+ public:
+  template <class T>
+  Bytes& put(T value) {
+    char raw[sizeof value];
+    std::memcpy(raw, &value, sizeof value);
+    data_.append(raw, sizeof value);
+    return *this;
+  }
+  Bytes& floats(std::initializer_list<float> values) {
+    for (float v : values) put(v);
+    return *this;
+  }
+  size_t size() const { return data_.size(); }
+  const std::string& str() const { return data_; }
+
+ private:
+  std::string data_;
+};
+
+// A one-node, one-mesh glTF file around `primitive` (the JSON of the primitive), with the given
+// bufferViews and accessors over `buffer`, embedded as a data URI.
+std::string gltfAround(const std::string& primitive, const std::string& views, const std::string& accessors,
+                       const Bytes& buffer, const std::string& node = R"({"mesh": 0})") {
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + node +
+         R"(], "meshes": [{"primitives": [)" + primitive + R"(]}], "buffers": [{"byteLength": )" +
+         std::to_string(buffer.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(buffer.str()) +
+         R"("}], "bufferViews": [)" + views + R"(], "accessors": [)" + accessors + "]}";
+}
+
+std::vector<Vec3f> trianglePositions(const PolygonMesh& mesh) {
+  std::vector<Vec3f> corners;
+  for (uint32_t v : mesh.faceIndices) corners.push_back(mesh.positions[v]);
+  return corners;
+}
+
+void checkCorners(const std::vector<Vec3f>& actual, const std::vector<Vec3f>& expected) {
+  REQUIRE(actual.size() == expected.size());
+  for (size_t i = 0; i < actual.size(); ++i) {
+    INFO("corner " << i);
+    checkNear(actual[i], expected[i]);
+  }
+}
+
+}  // namespace
+
+TEST_SUITE("gltf") {
+  TEST_CASE("every glTF fixture, the cow and the demo scene read the same as a mesh and as an include") {
+    ScratchDir cache;
+    const CacheHome home(cache.root().string());
+    for (const char* name : {"hierarchy.gltf", "sparse.gltf", "textured.gltf", "binary.glb", "cameras_lights.gltf",
+                             "ignored.gltf", "animated.gltf"})
+      checkBothWaysAgree(fixture(name));
+    const PolygonMesh cow = checkBothWaysAgree(std::string(GERI_SOURCE_DIR) + "/tests/render/meshes/cow.glb");
+    CHECK(cow.faceCount() > 1000);
+    checkBothWaysAgree(std::string(GERI_SOURCE_DIR) + "/scenes/gltf/demo.gltf");
+
+    // The strip of hierarchy.gltf (node Matrix: scale 2, then −5 in z) reads as a mesh now too.
+    const PolygonMesh hierarchy = readMesh(fixture("hierarchy.gltf"));
+    CHECK(std::count_if(hierarchy.positions.begin(), hierarchy.positions.end(),
+                        [](const Vec3f& p) { return length(p - Vec3f(2, 2, -5)) <= kTolerance; }) == 1);
+
+    // The files both refuse, for the same defect.
+    for (const char* name : {"bad_index.gltf", "missing_buffer.gltf"}) {
+      INFO(name);
+      CHECK_THROWS_AS(readMesh(fixture(name)), InputError);
+      CHECK_THROWS_AS(loadInclude(fixture(name)), InputError);
+    }
+  }
+
+  TEST_CASE("a triangle strip and a triangle fan unroll the same way on both paths") {
+    ScratchDir dir;
+    // Four vertices of a unit square, as a strip without indices: (0 1 2), then (1 3 2) turned round.
+    Bytes strip;
+    strip.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});
+    const std::string stripFile = dir.write(
+        "strip.gltf", gltfAround(R"({"attributes": {"POSITION": 0}, "mode": 5})",
+                                 R"({"buffer": 0, "byteLength": 48})",
+                                 R"({"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"})", strip));
+    const PolygonMesh stripMesh = checkBothWaysAgree(stripFile);
+    checkCorners(trianglePositions(stripMesh),
+                 {Vec3f(0, 0, 0), Vec3f(1, 0, 0), Vec3f(0, 1, 0), Vec3f(1, 0, 0), Vec3f(1, 1, 0), Vec3f(0, 1, 0)});
+
+    // A fan around the centre (0, 0, 0) over byte indices 0 1 2 3 (rim at +x, +y, −x): the
+    // triangles (1 2 0) and (2 3 0), under a translation of the node by (0, 0, 2).
+    Bytes fan;
+    fan.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0});
+    for (uint8_t i : {0, 1, 2, 3}) fan.put(i);
+    const std::string fanFile = dir.write(
+        "fan.gltf",
+        gltfAround(R"({"attributes": {"POSITION": 0}, "indices": 1, "mode": 6})",
+                   R"({"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 4})",
+                   R"({"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
+                      {"bufferView": 1, "componentType": 5121, "count": 4, "type": "SCALAR"})",
+                   fan, R"({"mesh": 0, "translation": [0, 0, 2]})"));
+    const PolygonMesh fanMesh = checkBothWaysAgree(fanFile);
+    checkCorners(trianglePositions(fanMesh),
+                 {Vec3f(1, 0, 2), Vec3f(0, 1, 2), Vec3f(0, 0, 2), Vec3f(0, 1, 2), Vec3f(-1, 0, 2), Vec3f(0, 0, 2)});
+  }
+
+  TEST_CASE("interleaved attributes, sparse accessors and normalized integer uvs read the same on both paths") {
+    ScratchDir dir;
+    // One buffer view of 32-byte vertices: position, normal, uv (floats); a sparse accessor moves
+    // vertex 2 to (0, 3, 0); uvs of a second primitive are normalized unsigned bytes and shorts.
+    Bytes buffer;
+    const float positions[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const float uvs[3][2] = {{0.25f, 0.5f}, {1, 0}, {0, 1}};
+    for (int v = 0; v < 3; ++v) {
+      buffer.floats({positions[v][0], positions[v][1], positions[v][2], 0, 0, 1});
+      buffer.floats({uvs[v][0], uvs[v][1]});
+    }
+    // Byte 96: the sparse substitution (index 2 as an unsigned short, two bytes of padding, then
+    // the value); byte 112: normalized byte uvs; byte 118: normalized short uvs.
+    buffer.put(uint16_t(2)).put(uint16_t(0)).floats({0, 3, 0});
+    for (uint8_t b : {0, 51, 255, 0, 102, 255}) buffer.put(b);
+    for (uint16_t s : {0, 65535, 13107, 0, 65535, 52428}) buffer.put(s);
+    // Byte 132: a sparse NORMAL accessor without a buffer view: zeros, all three substituted by
+    // (0, 0, 1) (indices as bytes, padded to the floats at byte 136).
+    buffer.put(uint16_t(0));
+    buffer.put(uint8_t(0)).put(uint8_t(1)).put(uint8_t(2)).put(uint8_t(0));
+    buffer.floats({0, 0, 1, 0, 0, 1, 0, 0, 1});
+    REQUIRE(buffer.size() == 172);
+    const std::string views = R"({"buffer": 0, "byteLength": 96, "byteStride": 32},
+        {"buffer": 0, "byteOffset": 96, "byteLength": 2}, {"buffer": 0, "byteOffset": 100, "byteLength": 12},
+        {"buffer": 0, "byteOffset": 112, "byteLength": 6}, {"buffer": 0, "byteOffset": 118, "byteLength": 12},
+        {"buffer": 0, "byteOffset": 132, "byteLength": 3}, {"buffer": 0, "byteOffset": 136, "byteLength": 36})";
+    const std::string accessors = R"(
+        {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+         "sparse": {"count": 1, "indices": {"bufferView": 1, "componentType": 5123}, "values": {"bufferView": 2}}},
+        {"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"},
+        {"bufferView": 0, "byteOffset": 24, "componentType": 5126, "count": 3, "type": "VEC2"},
+        {"bufferView": 3, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC2"},
+        {"bufferView": 4, "componentType": 5123, "normalized": true, "count": 3, "type": "VEC2"},
+        {"componentType": 5126, "count": 3, "type": "VEC3",
+         "sparse": {"count": 3, "indices": {"bufferView": 5, "componentType": 5121}, "values": {"bufferView": 6}}})";
+    const std::string primitives = R"({"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}},
+        {"attributes": {"POSITION": 0, "NORMAL": 5, "TEXCOORD_0": 3}},
+        {"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 4}})";
+    const std::string file = dir.write("layouts.gltf", gltfAround(primitives, views, accessors, buffer));
+    const PolygonMesh mesh = checkBothWaysAgree(file);
+
+    // By hand: three primitives of one triangle each over the same three (substituted) positions.
+    const std::vector<Vec3f> corner{Vec3f(0, 0, 0), Vec3f(1, 0, 0), Vec3f(0, 3, 0)};
+    checkCorners(trianglePositions(mesh), {corner[0], corner[1], corner[2], corner[0], corner[1], corner[2],
+                                           corner[0], corner[1], corner[2]});
+    REQUIRE(mesh.normals.values.size() == 9);
+    for (const Vec3f& n : mesh.normals.values) checkNear(n, Vec3f(0, 0, 1));
+    // uv = (s, 1 − t): floats; bytes / 255; shorts / 65535.
+    const std::vector<Vec2f> expected{{0.25f, 0.5f}, {1, 1},    {0, 0},    {0, 0.8f}, {1, 1},
+                                      {0.4f, 0},     {0, 0},    {0.2f, 1}, {1, 0.2f}};
+    REQUIRE(mesh.uvs.values.size() == expected.size());
+    for (size_t v = 0; v < expected.size(); ++v) {
+      INFO("vertex " << v);
+      CHECK(mesh.uvs.values[v].x == doctest::Approx(expected[v].x).epsilon(1e-6));
+      CHECK(mesh.uvs.values[v].y == doctest::Approx(expected[v].y).epsilon(1e-6));
+    }
   }
 }

@@ -1,12 +1,12 @@
 // glTF 2.0 (.gltf and .glb) through tinygltf: the default scene's node tree (or every root node
 // when there is no default scene) is flattened into one PolygonMesh of triangles in world space.
-// tinygltf parses the JSON and the buffers but does not check that accessors stay inside their
-// buffer views and buffers, nor that indices stay inside the vertex arrays: that is done here,
-// before any byte is read through an accessor.
+// Accessors and primitives are read by the checked reader scene includes use too
+// (geri/geometry/gltf_primitive.h); this file walks the nodes and merges the primitives.
 #include "readers.h"
 
 #include "geri/core/transform.h"
 #include "geri/geometry/gltf_layout.h"
+#include "geri/geometry/gltf_primitive.h"
 
 // Debian ships tinygltf as a shared library with the implementation (and its stb/json
 // dependencies) compiled in, so only the declarations are needed here.
@@ -26,37 +26,10 @@ namespace geri::meshio {
 
 namespace {
 
-using gltf::componentBytes;
-using gltf::componentsOf;
-using gltf::componentTypeName;
-using gltf::typeName;
-
-std::string accessorName(int index) { return "accessor " + std::to_string(index); }
-
-std::string primitiveName(const tinygltf::Model& model, size_t mesh, size_t primitive) {
-  std::string name = "mesh " + std::to_string(mesh);
-  if (!model.meshes[mesh].name.empty()) name += " ('" + model.meshes[mesh].name + "')";
-  return name + " primitive " + std::to_string(primitive);
-}
-
-// An accessor whose every element has been checked to lie inside its buffer.
-struct CheckedAccessor {
-  const unsigned char* data = nullptr;
-  size_t stride = 0;
-  size_t count = 0;
-  int componentType = 0;
-
-  template <class T>
-  T component(size_t element, int component) const {
-    T value;
-    std::memcpy(&value, data + element * stride + size_t(component) * sizeof(T), sizeof value);
-    return value;
-  }
-};
-
 class GltfFlattener {
  public:
-  GltfFlattener(const tinygltf::Model& model, const std::string& path) : model_(model), path_(path) {}
+  GltfFlattener(const tinygltf::Model& model, const std::string& path)
+      : model_(model), path_(path), source_(model, path, gltf::ElementNames::Words) {}
 
   PolygonMesh flatten() {
     readMaterials();
@@ -182,184 +155,61 @@ class GltfFlattener {
     }
   }
 
-  CheckedAccessor checkAccessor(int index, const std::string& user, const char* role, int expectedType,
-                                std::initializer_list<int> componentTypes, bool mustBeNormalized = false) const {
-    if (index < 0 || size_t(index) >= model_.accessors.size())
-      failAt(user, std::string(role) + " accessor " + std::to_string(index) + " does not exist; the file has " +
-                       std::to_string(model_.accessors.size()) + " accessors");
-    const tinygltf::Accessor& accessor = model_.accessors[size_t(index)];
-    const std::string name = accessorName(index);
-    const std::string usedAs = " (" + std::string(role) + " of " + user + ")";
-    if (accessor.sparse.isSparse)
-      failAt(name, "sparse accessors are not supported" + usedAs + "; expected plain accessor data");
-    if (accessor.type != expectedType)
-      failAt(name, std::string("has type ") + typeName(accessor.type) + usedAs + "; expected " + typeName(expectedType));
-    bool typeOk = false;
-    for (int t : componentTypes) typeOk |= accessor.componentType == t;
-    if (!typeOk || (mustBeNormalized && accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !accessor.normalized)) {
-      std::string allowed;
-      for (int t : componentTypes) allowed += std::string(allowed.empty() ? "" : ", ") + componentTypeName(t);
-      failAt(name, std::string("has component type ") + componentTypeName(accessor.componentType) +
-                       (accessor.normalized ? " (normalized)" : "") + usedAs + "; expected " + allowed +
-                       (mustBeNormalized ? " (integers normalized)" : ""));
-    }
-
-    CheckedAccessor checked;
-    checked.count = accessor.count;
-    checked.componentType = accessor.componentType;
-    if (accessor.count == 0) return checked;
-    if (accessor.bufferView < 0 || size_t(accessor.bufferView) >= model_.bufferViews.size())
-      failAt(name, "buffer view " + std::to_string(accessor.bufferView) + " does not exist" + usedAs +
-                       "; expected an accessor backed by a buffer view (all-zero accessors are not supported)");
-    const tinygltf::BufferView& view = model_.bufferViews[size_t(accessor.bufferView)];
-    const std::string viewName = "buffer view " + std::to_string(accessor.bufferView);
-    if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
-      failAt(name, viewName + " refers to buffer " + std::to_string(view.buffer) + ", which does not exist");
-    const size_t bufferBytes = model_.buffers[size_t(view.buffer)].data.size();
-    if (view.byteOffset > bufferBytes || view.byteLength > bufferBytes - view.byteOffset)
-      failAt(name, viewName + " (bytes " + std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) +
-                       ") is out of range of buffer " + std::to_string(view.buffer) + " (" +
-                       std::to_string(bufferBytes) + " bytes)");
-    const size_t elementBytes = componentBytes(accessor.componentType) * size_t(componentsOf(accessor.type));
-    const size_t stride = view.byteStride != 0 ? view.byteStride : elementBytes;
-    if (stride < elementBytes)
-      failAt(name, viewName + " has byteStride " + std::to_string(stride) + ", smaller than the " +
-                       std::to_string(elementBytes) + "-byte elements; expected at least the element size");
-    // Last byte needed: byteOffset + stride * (count - 1) + elementBytes, computed without overflow.
-    const size_t available = view.byteLength;
-    const bool fits = accessor.byteOffset <= available && elementBytes <= available - accessor.byteOffset &&
-                      (accessor.count - 1) <= (available - accessor.byteOffset - elementBytes) / stride;
-    if (!fits)
-      failAt(name, std::to_string(accessor.count) + " elements of " + std::to_string(elementBytes) +
-                       " bytes (stride " + std::to_string(stride) + ", offset " + std::to_string(accessor.byteOffset) +
-                       ") are out of range of " + viewName + " (" + std::to_string(available) + " bytes)" + usedAs);
-    checked.data = model_.buffers[size_t(view.buffer)].data.data() + view.byteOffset + accessor.byteOffset;
-    checked.stride = stride;
-    return checked;
-  }
-
   void appendPrimitive(size_t meshIndex, size_t primitiveIndex, const Transform& worldFromMesh) {
     const tinygltf::Primitive& primitive = model_.meshes[meshIndex].primitives[primitiveIndex];
-    const std::string name = primitiveName(model_, meshIndex, primitiveIndex);
-    if (primitive.mode != -1 && primitive.mode != TINYGLTF_MODE_TRIANGLES)
-      failAt(name, "mode " + std::to_string(primitive.mode) +
-                       " (points, lines, strips or fans) is not supported; expected triangles (mode 4)");
-    const auto attribute = [&](const char* key) {
-      const auto it = primitive.attributes.find(key);
-      return it == primitive.attributes.end() ? -1 : it->second;
-    };
-    const int positionIndex = attribute("POSITION");
-    if (positionIndex < 0) failAt(name, "has no POSITION attribute; expected one");
-    const CheckedAccessor positions =
-        checkAccessor(positionIndex, name, "POSITION", TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-
-    const auto sameCount = [&](const CheckedAccessor& a, int index, const char* role) {
-      if (a.count != positions.count)
-        failAt(accessorName(index), std::string(role) + " of " + name + " has " + std::to_string(a.count) +
-                                        " elements; expected one per vertex (" + std::to_string(positions.count) + ")");
-    };
-    const int normalIndex = attribute("NORMAL");
-    CheckedAccessor normals;
-    if (normalIndex >= 0) {
-      normals = checkAccessor(normalIndex, name, "NORMAL", TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-      sameCount(normals, normalIndex, "NORMAL");
-    }
-    const int uvIndex = attribute("TEXCOORD_0");
-    CheckedAccessor uvs;
-    if (uvIndex >= 0) {
-      uvs = checkAccessor(uvIndex, name, "TEXCOORD_0", TINYGLTF_TYPE_VEC2,
-                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                          true);
-      sameCount(uvs, uvIndex, "TEXCOORD_0");
-    }
+    const std::string name = source_.primitiveName(meshIndex, primitiveIndex);
+    const int mode = gltf::primitiveMode(source_, meshIndex, primitiveIndex);
+    // A mesh file has no place for a warning, so what a scene include skips is refused here.
+    if (!gltf::isTriangleMode(mode))
+      failAt(name, "mode " + std::to_string(mode) +
+                       " (points or lines) is not supported; expected triangles, a triangle strip or a triangle fan "
+                       "(mode 4, 5 or 6)");
+    const gltf::PrimitiveGeometry geometry = gltf::readPrimitive(source_, meshIndex, primitiveIndex);
     if (primitive.material < -1 || primitive.material >= int(model_.materials.size()))
       failAt(name, "material " + std::to_string(primitive.material) + " does not exist; the file has " +
                        std::to_string(model_.materials.size()) + " materials");
 
     const size_t base = mesh_.positions.size();
-    if (positions.count > UINT32_MAX - base)
+    const size_t vertexCount = geometry.positions.size();
+    if (vertexCount > UINT32_MAX - base)
       failAt(name, "the scene has more than 2^32 - 1 vertices in total; at most that many are supported");
 
     // Normals go through the inverse transpose; a singular transform has none, and such a
     // primitive is flat anyway, so it is treated as having no normals.
-    const bool useNormals = normalIndex >= 0 && worldFromMesh.isInvertible();
-    for (size_t v = 0; v < positions.count; ++v) {
-      const Vec3f p(positions.component<float>(v, 0), positions.component<float>(v, 1),
-                    positions.component<float>(v, 2));
-      mesh_.positions.push_back(worldFromMesh.applyToPoint(p));
+    const bool useNormals = geometry.hasNormals && worldFromMesh.isInvertible();
+    for (size_t v = 0; v < vertexCount; ++v) {
+      mesh_.positions.push_back(worldFromMesh.applyToPoint(geometry.positions[v]));
       Vec3f n(0.0f);
       if (useNormals) {
-        n = worldFromMesh.applyToNormal(
-            Vec3f(normals.component<float>(v, 0), normals.component<float>(v, 1), normals.component<float>(v, 2)));
+        n = worldFromMesh.applyToNormal(geometry.normals[v]);
         const float len = length(n);
         if (len > 0.0f) n = n / len;  // zero normals in the file stay zero rather than become NaN
       }
       normalValues_.push_back(n);
       vertexHasNormal_.push_back(useNormals ? 1 : 0);
-      // glTF puts the texture origin at the top left; geri, like OBJ, at the bottom left.
-      if (uvIndex >= 0) {
-        const Vec2f uv = readUv(uvs, v);
+      // glTF puts the texture origin at the top left; geri, like OBJ, at the bottom left. The
+      // flip is in float, as this reader has always done it (bit for bit the same meshes).
+      if (geometry.hasTexcoords) {
+        const Vec2f uv(float(geometry.texcoords.at(v, 0)), float(geometry.texcoords.at(v, 1)));
         uvValues_.push_back(Vec2f(uv.x, 1.0f - uv.y));
       } else {
         uvValues_.push_back(Vec2f(0.0f, 0.0f));
       }
     }
     anyNormals_ |= useNormals;
-    anyUvs_ |= uvIndex >= 0;
+    anyUvs_ |= geometry.hasTexcoords;
 
     // glTF's winding is counter-clockwise in the node's frame; a mirroring transform turns it
     // clockwise in the world, so the triangle is reversed to keep its front face outward.
     const bool mirrored = worldFromMesh.determinant3x3() < 0;
-    const auto appendTriangle = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const std::vector<uint32_t>& corners = geometry.corners;
+    for (size_t corner = 0; corner + 2 < corners.size(); corner += 3) {
+      const uint32_t a = corners[corner], b = corners[corner + 1], c = corners[corner + 2];
       mesh_.faceSizes.push_back(3);
       mesh_.faceIndices.push_back(uint32_t(base) + a);
       mesh_.faceIndices.push_back(uint32_t(base) + (mirrored ? c : b));
       mesh_.faceIndices.push_back(uint32_t(base) + (mirrored ? b : c));
       if (!model_.materials.empty()) mesh_.faceMaterials.push_back(primitive.material);
-    };
-    if (primitive.indices >= 0) {
-      const CheckedAccessor indices =
-          checkAccessor(primitive.indices, name, "indices", TINYGLTF_TYPE_SCALAR,
-                        {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
-      if (indices.count % 3 != 0)
-        failAt(accessorName(primitive.indices), "index count " + std::to_string(indices.count) + " of " + name +
-                                                    " is not a multiple of 3; expected whole triangles");
-      uint32_t corner[3];
-      for (size_t i = 0; i < indices.count; ++i) {
-        const uint32_t index = readIndex(indices, i);
-        if (index >= positions.count)
-          failAt(accessorName(primitive.indices),
-                 "index " + std::to_string(index) + " at position " + std::to_string(i) + " is out of range; " + name +
-                     " has " + std::to_string(positions.count) + " vertices");
-        corner[i % 3] = index;
-        if (i % 3 == 2) appendTriangle(corner[0], corner[1], corner[2]);
-      }
-    } else {
-      if (positions.count % 3 != 0)
-        failAt(name, "is not indexed and has " + std::to_string(positions.count) +
-                         " vertices, not a multiple of 3; expected whole triangles");
-      for (size_t v = 0; v + 2 < positions.count; v += 3) appendTriangle(uint32_t(v), uint32_t(v + 1), uint32_t(v + 2));
-    }
-  }
-
-  static Vec2f readUv(const CheckedAccessor& uvs, size_t v) {
-    switch (uvs.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return Vec2f(uvs.component<uint8_t>(v, 0) / 255.0f, uvs.component<uint8_t>(v, 1) / 255.0f);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return Vec2f(uvs.component<uint16_t>(v, 0) / 65535.0f, uvs.component<uint16_t>(v, 1) / 65535.0f);
-      default:
-        return Vec2f(uvs.component<float>(v, 0), uvs.component<float>(v, 1));
-    }
-  }
-
-  static uint32_t readIndex(const CheckedAccessor& indices, size_t i) {
-    switch (indices.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return indices.component<uint8_t>(i, 0);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return indices.component<uint16_t>(i, 0);
-      default: return indices.component<uint32_t>(i, 0);
     }
   }
 
@@ -388,6 +238,7 @@ class GltfFlattener {
 
   const tinygltf::Model& model_;
   const std::string& path_;
+  const gltf::GltfSource source_;  // accessors and primitives, read as scene includes read them
   PolygonMesh mesh_;
   std::vector<char> visited_;
   std::vector<Vec3f> normalValues_;
