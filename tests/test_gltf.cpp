@@ -560,9 +560,13 @@ TEST_SUITE("gltf") {
   TEST_CASE("every glTF fixture, the cow and the demo scene read the same as a mesh and as an include") {
     ScratchDir cache;
     const CacheHome home(cache.root().string());
-    for (const char* name : {"hierarchy.gltf", "sparse.gltf", "textured.gltf", "binary.glb", "cameras_lights.gltf",
-                             "ignored.gltf", "animated.gltf"})
+    for (const char* name : {"hierarchy.gltf", "sparse.gltf", "textured.gltf", "binary.glb", "ignored.gltf",
+                             "animated.gltf"})
       checkBothWaysAgree(fixture(name));
+    // Cameras and lights only: nothing to draw, which a mesh file may not be.
+    CHECK(loadInclude(fixture("cameras_lights.gltf")).objects.empty());
+    CHECK_THROWS_WITH_AS(readMesh(fixture("cameras_lights.gltf")), doctest::Contains("the file holds no faces"),
+                         InputError);
     const PolygonMesh cow = checkBothWaysAgree(std::string(GERI_SOURCE_DIR) + "/tests/render/meshes/cow.glb");
     CHECK(cow.faceCount() > 1000);
     checkBothWaysAgree(std::string(GERI_SOURCE_DIR) + "/scenes/gltf/demo.gltf");
