@@ -1,6 +1,8 @@
 // glTF 2.0 both ways geri reads it: as a mesh file (geometry/src/io/read_gltf.cpp, the whole
-// node tree flattened into one mesh) and as a scene include (scene/src/gltf_import.cpp:
-// objects, materials, lights, cameras, animations). Input starting with "glTF" is a .glb.
+// node tree flattened into one mesh) and as a scene include (scene/src/gltf_import.cpp and the
+// scene/src/gltf_*.cpp it runs: objects, materials, lights, cameras, animations); both read
+// accessors and primitives through geometry/src/io/gltf_primitive.cpp. Input starting with
+// "glTF" is a .glb.
 #include "fuzz_target.h"
 
 #include "geri/geometry/mesh_io.h"

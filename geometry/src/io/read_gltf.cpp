@@ -14,9 +14,7 @@
 
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <exception>
-#include <initializer_list>
 #include <new>
 #include <string>
 #include <utility>
