@@ -1,7 +1,7 @@
-// The glTF 2.0 accessor layout enums (componentType, type) as sizes and names, and a check of
-// the file container (GLB header and chunks, or JSON text encoding), for the two
-// readers of glTF: mesh files (geometry/src/io/read_gltf.cpp) and scene includes
-// (scene/src/gltf_import.cpp).
+// The glTF 2.0 accessor layout enums (componentType, type) as sizes and names, for the accessor
+// reader (geri/geometry/gltf_primitive.h), and a check of the file container (GLB header and
+// chunks, or JSON text encoding), for the two loaders of glTF: mesh files
+// (geometry/src/io/read_gltf.cpp) and scene includes (scene/src/gltf_import.cpp).
 #pragma once
 
 #include <cstddef>
