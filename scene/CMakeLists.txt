@@ -10,6 +10,7 @@ add_library(geri_scene STATIC
   src/gltf_import.cpp
   src/animation_reader.cpp
   src/geometry_cache.cpp
+  src/geometry_ops_pixel_measure.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for

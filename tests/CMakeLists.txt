@@ -18,6 +18,7 @@ add_executable(geri_tests
   test_hostile_input.cpp
   test_curves.cpp
   test_geometry_cache.cpp
+  test_geometry_op_options.cpp
   geometry/test_mesh_io.cpp
   geometry/test_halfedge_mesh.cpp
   geometry/test_mesh_write.cpp
@@ -43,6 +44,9 @@ foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()
+
+add_test(NAME unit.geometry_ops COMMAND geri_tests --test-suite=geometry_ops --no-version)
+set_tests_properties(unit.geometry_ops PROPERTIES LABELS unit)
 
 include(cli_tests.cmake)
 include(farm.cmake)

@@ -58,9 +58,9 @@ CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std:
                                  const CurvatureOptions& options) {
   if (options.rings != 1 && options.rings != 2)
     throw InputError({"", 0, 0, "rings"}, "curvature: rings must be 1 or 2, not " + std::to_string(options.rings));
-  if (options.smoothingIterations < 0)
+  if (options.smoothingIterations < 0 || options.smoothingIterations > 100)
     throw InputError({"", 0, 0, "smoothingIterations"},
-                     "curvature: smoothingIterations must be ≥ 0, not " + std::to_string(options.smoothingIterations));
+                     "curvature: smoothingIterations must lie in 0..100, not " + std::to_string(options.smoothingIterations));
   const CurvatureMesh mesh = buildCurvatureMesh(positions, triangles, options.discrete);
   const size_t vertexCount = mesh.vertexCount;
   CurvatureField field;

@@ -57,6 +57,10 @@ std::vector<Vec3f> vertexNormals(const std::vector<Vec3f>& p, const std::vector<
 }  // namespace
 
 PolygonMesh displace(const PolygonMesh& mesh, const DisplaceOptions& options, const std::string& source) {
+  if (!(std::fabs(options.scale) <= 1e6f) || !(std::fabs(options.offset) <= 1e6f))
+    throw InputError({source, 0, 0, "scale"}, "displace: scale and offset must lie in -1e6 to 1e6");
+  if (!(options.edgeLength >= 0) || !(options.edgePixels >= 0))
+    throw InputError({source, 0, 0, "edge_length"}, "displace: edge_length and edge_pixels must be > 0, or 0 for none");
   if (mesh.uvs.empty()) throw InputError({source, 0, 0, ""}, "displace needs texture coordinates (UVs) on the mesh; it has none");
   if (!options.texture) throw InputError({source, 0, 0, ""}, "displace needs a texture");
   if (options.edgePixels > 0 && !options.pixelsBetween)

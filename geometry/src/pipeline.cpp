@@ -110,15 +110,7 @@ PolygonMesh runReconstruct(const PointCloud& cloud, const ReconstructOp& op, con
 }  // namespace
 
 std::string geometryOpName(const GeometryOp& op) {
-  return std::visit([](const auto& o) -> std::string {
-    using T = std::decay_t<decltype(o)>;
-    if constexpr (std::is_same_v<T, SubdivideOp>) return "subdivide";
-    if constexpr (std::is_same_v<T, SimplifyOp>) return "simplify";
-    if constexpr (std::is_same_v<T, CurvatureOp>) return "curvature";
-    if constexpr (std::is_same_v<T, DisplaceOp>) return "displace";
-    if constexpr (std::is_same_v<T, ReconstructOp>) return "reconstruct";
-    return "?";
-  }, op);
+  return std::visit([](const auto& o) -> std::string { return std::decay_t<decltype(o)>::kName; }, op);
 }
 
 PolygonMesh prepareMesh(const PolygonMesh& mesh, const std::string& source, MeshValidation* validation) {

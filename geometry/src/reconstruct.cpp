@@ -84,8 +84,9 @@ void checkOptions(const ReconstructOptions& o, const std::string& source) {
   if (o.levels != 0 && !std::isnan(o.resolution)) fail(source, "resolution", "give levels or resolution, not both");
   if (!(o.mu > 0 && o.mu <= 1)) fail(source, "mu", "mu must lie in (0, 1]");
   if (!(o.lambda >= 0 && o.lambda <= 1)) fail(source, "lambda", "lambda must lie in [0, 1]");
-  if (!(o.tolerance > 0 && std::isfinite(o.tolerance))) fail(source, "tolerance", "tolerance must be a number > 0");
-  if (o.maxIterations < 1) fail(source, "max_iterations", "max_iterations must be at least 1");
+  if (!(o.tolerance > 0 && o.tolerance <= 1)) fail(source, "tolerance", "tolerance must lie in (0, 1]");
+  if (o.maxIterations < 1 || o.maxIterations > 100000)
+    fail(source, "max_iterations", "max_iterations must lie in 1..100000");
 }
 
 // The points kept (outliers dropped, if asked) and their mean nearest-neighbour distance.

@@ -197,9 +197,9 @@ void addAngleCreases(const PolygonMesh& mesh, const CornerTable& table, float de
 }
 
 void checkSharpness(float sharpness, const SourceLocation& where) {
-  if (!(sharpness >= 0.0f))
+  if (!(sharpness >= 0.0f && sharpness <= kMaxSharpness))
     throw InputError(where, "sharpness is " + std::to_string(sharpness) +
-                                "; expected a number >= 0 (0 smooth, 10 and above infinitely sharp)");
+                                "; expected 0 to 1e6 (0 smooth, 10 and above infinitely sharp)");
 }
 
 void checkVertex(uint32_t v, size_t vertexCount, const SourceLocation& where) {

@@ -1,5 +1,7 @@
 #include "geometry_cache.h"
 
+#include "geometry_ops_members.h"
+
 #include <xxhash.h>
 
 #include <atomic>
@@ -21,7 +23,9 @@ namespace fs = std::filesystem;
 
 // Bump when the entry layout changes, or when an op's output changes for the same input and
 // parameters (a fixed bug, a new attribute): every older entry then misses.
-constexpr uint32_t kFormatVersion = 2;  // 2: point-cloud inputs, reconstruct, reports' point counts
+// 2: point-cloud inputs, reconstruct, reports' point counts; 3: ops keyed from their options'
+// declarations (names and keys hashed with the values).
+constexpr uint32_t kFormatVersion = 3;
 constexpr char kMagic[8] = {'G', 'E', 'R', 'I', 'G', 'E', 'O', 'C'};
 constexpr uint32_t kByteOrderMark = 0x01020304;
 // magic, version, byte-order mark, key, payload size, checksum
@@ -118,65 +122,54 @@ void mesh(Sink& s, const PolygonMesh& m) {
   }
 }
 
-// Every field of every option an op reads; a new option must be added here (or the key would
-// hit an entry made with another value of it).
-void op(Sink& s, const GeometryOp& any) {
-  s.value(uint32_t(any.index()));
-  if (const auto* sub = std::get_if<SubdivideOp>(&any)) {
-    const SubdivideOptions& x = sub->options;
-    s.value(int32_t(x.scheme));
-    s.value(int32_t(x.levels));
-    s.value(uint64_t(x.creases.size()));
-    for (const Crease& c : x.creases) s.value(c.v0), s.value(c.v1), s.value(c.sharpness);
-    s.value(uint64_t(x.corners.size()));
-    for (const CornerSharpness& c : x.corners) s.value(c.vertex), s.value(c.sharpness);
-    s.value(x.creaseAngle);
-    s.value(int32_t(x.boundary));
-    s.value(int32_t(x.uvInterpolation));
-    s.value(uint8_t(x.limitNormals));
-  } else if (const auto* simp = std::get_if<SimplifyOp>(&any)) {
-    const SimplifyOptions& x = simp->options;
-    s.value(int32_t(x.method));
-    s.value(uint64_t(x.targetFaces));
-    s.value(x.ratio);
-    s.value(x.maxError);
-    s.value(x.tangentWeight);
-    s.value(x.curvatureWeight);
-    s.value(x.minTriangleQuality);
-  } else if (const auto* curv = std::get_if<CurvatureOp>(&any)) {
-    const CurvatureOptions& x = curv->options;
-    s.value(uint8_t(x.discrete));
-    s.value(uint8_t(x.principal));
-    s.value(uint8_t(x.affine));
-    s.value(int32_t(x.method));
-    s.value(int32_t(x.rings));
-    s.value(int32_t(x.smoothingIterations));
-  } else if (const auto* disp = std::get_if<DisplaceOp>(&any)) {
-    const DisplaceOptions& x = disp->options;
-    // The texture by its values, not its path: an edited image misses, a moved one hits.
-    s.value(uint8_t(x.texture != nullptr));
-    if (x.texture) {
-      s.value(int32_t(x.texture->width));
-      s.value(int32_t(x.texture->height));
-      s.array(x.texture->values);
+// Each op by its name, then every option its declaration lists (forEachOption: scene keys and
+// the members the program sets alike), each by its key and value. A declared member of a type
+// not handled here does not compile.
+class OptionKeyWriter {
+ public:
+  explicit OptionKeyWriter(Sink& s) : s_(s) {}
+
+  template <class T>
+  void operator()(const OpOption& option, const T& member) {
+    s_.text(option.key);
+    if constexpr (std::is_same_v<T, bool>) {
+      s_.value(uint8_t(member));
+    } else if constexpr (std::is_enum_v<T>) {
+      s_.value(int32_t(member));
+    } else if constexpr (std::is_integral_v<T>) {
+      s_.value(int64_t(member));
+    } else if constexpr (std::is_floating_point_v<T>) {
+      s_.value(member);
+    } else if constexpr (std::is_same_v<T, std::vector<Crease>>) {
+      s_.value(uint64_t(member.size()));
+      for (const Crease& c : member) s_.value(c.v0), s_.value(c.v1), s_.value(c.sharpness);
+    } else if constexpr (std::is_same_v<T, std::vector<CornerSharpness>>) {
+      s_.value(uint64_t(member.size()));
+      for (const CornerSharpness& c : member) s_.value(c.vertex), s_.value(c.sharpness);
+    } else if constexpr (std::is_same_v<T, std::shared_ptr<const HeightField>>) {
+      // The texture by its values, not its path: an edited image misses, a moved one hits.
+      s_.value(uint8_t(member != nullptr));
+      if (member) {
+        s_.value(int32_t(member->width));
+        s_.value(int32_t(member->height));
+        s_.array(member->values);
+      }
+    } else {
+      static_assert(kUnhandledOptionMember<T>, "the cache key cannot hold this option");
     }
-    s.value(x.scale);
-    s.value(x.offset);
-    s.value(x.edgeLength);
-    s.value(x.edgePixels);  // what pixelsBetween measures comes in the key's context
-    s.value(uint64_t(x.maxFaces));
-  } else if (const auto* rec = std::get_if<ReconstructOp>(&any)) {
-    const ReconstructOptions& x = rec->options;
-    s.value(int32_t(x.scheme));
-    s.value(int32_t(x.levels));
-    s.value(x.resolution);
-    s.value(x.mu);
-    s.value(x.lambda);
-    s.value(x.tolerance);
-    s.value(int32_t(x.maxIterations));
-    s.value(uint64_t(x.targetFaces));
-    s.value(uint8_t(x.removeOutliers));
   }
+
+ private:
+  Sink& s_;
+};
+
+void op(Sink& s, const GeometryOp& any) {
+  std::visit(
+      [&s](const auto& o) {
+        s.text(std::decay_t<decltype(o)>::kName);
+        forEachOption(o.options, OptionKeyWriter(s));
+      },
+      any);
 }
 
 void reports(Sink& s, const std::vector<StageReport>& rs) {

@@ -3,9 +3,9 @@
 //
 // An entry is keyed by a 128-bit XXH3 hash of everything the ops' output depends on: the mesh
 // as the pipeline receives it (every position, face and attribute, so a changed file, an edited
-// MTL or a changed built-in shape all miss), each op with all its parameters (a displacement
-// texture by its pixel values), what the op reads from the scene beyond that (the camera, for
-// a displacement refined by pixels), and kFormatVersion. The file holds the output mesh with
+// MTL or a changed built-in shape all miss), each op with every option its declaration lists
+// (forEachOption; a displacement texture by its pixel values), what the op reads from the scene
+// beyond that (PixelMeasure's fields, for a displacement refined by pixels), and kFormatVersion. The file holds the output mesh with
 // all its attributes and the stage reports, behind a header and a checksum; a file that fails
 // any check is ignored with a warning and replaced, never trusted. Writers write a temporary in
 // the cache folder and rename it into place, so concurrent writers (tasks on several nodes over
@@ -30,8 +30,9 @@ struct GeometryCacheKey {
   bool operator==(const GeometryCacheKey& other) const { return bytes == other.bytes; }
 };
 
-// The key of `ops` run on `input`. `context` holds whatever else the ops read, e.g. the camera
-// and placement a displacement's edge_pixels are measured with (empty when nothing).
+// The key of `ops` run on `input`. `context` holds whatever else the ops read: the camera and
+// placement a displacement's edge_pixels are measured with (PixelMeasure::cacheContext()), or
+// nothing.
 GeometryCacheKey geometryCacheKey(const PolygonMesh& input, const std::vector<GeometryOp>& ops,
                                   const std::vector<double>& context);
 // The same for a point cloud, the input of a list that starts with reconstruct.

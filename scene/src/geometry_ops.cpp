@@ -1,19 +1,151 @@
 #include "geri/scene/geometry_ops.h"
 
 #include "geometry_ops_internal.h"
+#include "geometry_ops_members.h"
 #include "height_field.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 
 namespace geri {
 
 namespace {
 
-using Kind = GeometryOpParameter::Kind;
+// "value 9 is out of range; expected 1 to 8", or the declaration's own message.
+std::string rangeProblem(const OpOption& option, const std::string& value) {
+  if (option.rangeMessage) return option.rangeMessage;
+  return "value " + value + " is out of range; expected " + option.rangeText();
+}
 
-const std::vector<std::string> kSchemes{"catmull-clark", "loop", "bilinear", "butterfly"};
-const std::vector<std::string> kBoundaries{"edge-only", "edge-and-corner"};
-const std::vector<std::string> kUvModes{"none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all"};
+// Sets each declared option the node gives (ObjectReader has refused any other key).
+template <class Options>
+class OptionReader {
+ public:
+  OptionReader(const detail::ObjectReader& reader, Options& options) : reader_(reader), options_(options) {}
+
+  template <class T>
+  void operator()(const OpOption& option, T& member) {
+    if (option.internal) return;
+    std::optional<detail::Node> v;
+    if (option.required)
+      v = reader_.get(option.key);
+    else
+      v = reader_.optional(option.key);
+    if (v) read(option, *v, member);
+  }
+
+ private:
+  template <class T>
+  void read(const OpOption& option, const detail::Node& v, T& member) {
+    if constexpr (std::is_same_v<T, bool>) {
+      member = v.boolean() != option.negated;
+    } else if constexpr (std::is_enum_v<T>) {
+      std::vector<std::string> names;
+      for (const OpOption::Choice& c : option.choices) names.push_back(c.name);
+      const std::string name = v.choice(names, option.noun ? option.noun : option.key);
+      for (const OpOption::Choice& c : option.choices)
+        if (name == c.name) member = T(c.value);
+    } else if constexpr (std::is_integral_v<T>) {
+      const int64_t x = v.integer(std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::max());
+      if (!option.accepts(double(x))) v.fail(rangeProblem(option, std::to_string(x)));
+      member = T(x);
+    } else if constexpr (std::is_floating_point_v<T>) {
+      const double x = v.number();
+      if (!option.accepts(x)) v.fail(rangeProblem(option, OpOption::format(x)));
+      member = T(x);
+    } else if constexpr (std::is_same_v<T, std::vector<Crease>>) {
+      v.expectArray();
+      for (size_t i = 0; i < v.size(); ++i) {
+        const detail::Node c = v.element(i);
+        c.expectArray();
+        if (c.size() != 3) c.fail("expected [vertex, vertex, sharpness]");
+        const uint32_t a = vertex(c.element(0)), b = vertex(c.element(1));
+        if (a == b) c.fail("a crease needs two different vertices");
+        member.push_back({a, b, sharpness(option, c.element(2))});
+      }
+    } else if constexpr (std::is_same_v<T, std::vector<CornerSharpness>>) {
+      v.expectArray();
+      for (size_t i = 0; i < v.size(); ++i) {
+        const detail::Node c = v.element(i);
+        c.expectArray();
+        if (c.size() != 2) c.fail("expected [vertex, sharpness]");
+        member.push_back({vertex(c.element(0)), sharpness(option, c.element(1))});
+      }
+    } else if constexpr (std::is_same_v<T, std::shared_ptr<const HeightField>>) {
+      // Relative to the file the op was read from (the scene), else to the working directory.
+      std::filesystem::path path = v.nonEmptyString();
+      if (path.is_relative() && !reader_.node().file().empty())
+        path = std::filesystem::path(reader_.node().file()).parent_path() / path;
+      const std::string normal = path.lexically_normal().string();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(normal, ec))
+        v.fail("displacement texture \"" + normal + "\" does not exist or is not a file");
+      member = detail::readHeightField(normal, v.location());
+      if constexpr (std::is_same_v<Options, DisplaceOptions>) options_.texturePath = normal;
+    } else {
+      static_assert(detail::kUnhandledOptionMember<T>, "the parser cannot read this option");
+    }
+  }
+
+  static uint32_t vertex(const detail::Node& v) { return uint32_t(v.integer(0, 0xFFFFFFFEll)); }
+  static float sharpness(const OpOption& option, const detail::Node& v) {
+    const double x = v.number();
+    if (!option.accepts(x)) v.fail(rangeProblem(option, OpOption::format(x)));
+    return float(x);
+  }
+
+  const detail::ObjectReader& reader_;
+  Options& options_;
+};
+
+// What one option's value may be, for the docs' type column.
+template <class T>
+std::string typeText(const OpOption& option) {
+  if (option.type) return option.type;
+  std::string text;
+  if constexpr (std::is_same_v<T, bool>) {
+    text = "boolean";
+  } else if constexpr (std::is_enum_v<T>) {
+    for (const OpOption::Choice& c : option.choices) text += (text.empty() ? "`\"" : ", `\"") + std::string(c.name) + "\"`";
+  } else {
+    text = detail::optionKind<T>() == GeometryOpParameter::Kind::Integer ? "integer" : "number";
+    if (option.bounded()) text += " " + option.rangeText();
+  }
+  return text;
+}
+
+// The value the options struct starts with, for the docs' default column.
+template <class T>
+std::string defaultText(const OpOption& option, const T& initial) {
+  if (option.required) return "required";
+  if (option.unset) return option.unset;
+  if constexpr (std::is_same_v<T, bool>) {
+    return (initial != option.negated) ? "true" : "false";
+  } else if constexpr (std::is_enum_v<T>) {
+    return "`\"" + std::string(option.choiceName(int(initial))) + "\"`";
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    return OpOption::format(double(initial));
+  } else {
+    throw std::logic_error(std::string("option ") + option.key + " needs unsetMeans() or mandatory()");
+  }
+}
+
+template <class Op>
+GeometryOpSpec specFor() {
+  GeometryOpSpec spec;
+  spec.op = Op::kName;
+  spec.help = Op::kSummary;
+  spec.fromPoints = std::is_same_v<Op, ReconstructOp>;
+  const decltype(Op::options) defaults{};
+  forEachOption(defaults, [&](const OpOption& option, const auto& initial) {
+    using T = std::decay_t<decltype(initial)>;
+    if (option.internal) return;
+    spec.parameters.push_back(
+        {option.key, detail::optionKind<T>(), option.help, typeText<T>(option), defaultText(option, initial)});
+  });
+  return spec;
+}
 
 std::vector<std::string> keysOf(const GeometryOpSpec& spec) {
   std::vector<std::string> keys{"op"};
@@ -27,206 +159,56 @@ const GeometryOpSpec& specOf(const std::string& op) {
   throw std::logic_error("no spec for op " + op);
 }
 
-SubdivideOp readSubdivide(const detail::Node& node) {
-  detail::ObjectReader o(node, keysOf(specOf("subdivide")));
-  o.finish();
-  SubdivideOp op;
-  SubdivideOptions& s = op.options;
-  if (auto v = o.optional("scheme")) {
-    const std::string scheme = v->choice(kSchemes, "scheme");
-    s.scheme = scheme == "catmull-clark" ? SubdivisionScheme::CatmullClark
-               : scheme == "loop"        ? SubdivisionScheme::Loop
-               : scheme == "bilinear"    ? SubdivisionScheme::Bilinear
-                                         : SubdivisionScheme::Butterfly;
-  }
-  if (auto v = o.optional("levels")) s.levels = int(v->integer(1, 8));
-  if (auto v = o.optional("creases")) {
-    v->expectArray();
-    for (size_t i = 0; i < v->size(); ++i) {
-      const detail::Node c = v->element(i);
-      c.expectArray();
-      if (c.size() != 3) c.fail("expected [vertex, vertex, sharpness]");
-      const uint32_t a = uint32_t(c.element(0).integer(0, 0xFFFFFFFEll));
-      const uint32_t b = uint32_t(c.element(1).integer(0, 0xFFFFFFFEll));
-      if (a == b) c.fail("a crease needs two different vertices");
-      s.creases.push_back({a, b, float(c.element(2).number(0, 1e6))});
-    }
-  }
-  if (auto v = o.optional("corners")) {
-    v->expectArray();
-    for (size_t i = 0; i < v->size(); ++i) {
-      const detail::Node c = v->element(i);
-      c.expectArray();
-      if (c.size() != 2) c.fail("expected [vertex, sharpness]");
-      s.corners.push_back({uint32_t(c.element(0).integer(0, 0xFFFFFFFEll)), float(c.element(1).number(0, 1e6))});
-    }
-  }
-  if (auto v = o.optional("crease_angle")) s.creaseAngle = float(v->number(0, 180));
-  if (auto v = o.optional("boundary"))
-    s.boundary = v->choice(kBoundaries, "boundary interpolation") == "edge-only" ? BoundaryInterpolation::EdgeOnly
-                                                                                  : BoundaryInterpolation::EdgeAndCorner;
-  if (auto v = o.optional("uv_interpolation")) {
-    const std::string m = v->choice(kUvModes, "UV interpolation");
-    s.uvInterpolation = UvInterpolation(std::find(kUvModes.begin(), kUvModes.end(), m) - kUvModes.begin());
-  }
-  if (auto v = o.optional("limit_normals")) s.limitNormals = v->boolean();
+// What must hold between options, once each is in its range.
+void checkTogether(const detail::Node& node, const SubdivideOptions& s) {
   const bool approximating = s.scheme == SubdivisionScheme::CatmullClark || s.scheme == SubdivisionScheme::Loop;
   if (s.limitNormals && !approximating)
     node.member("limit_normals").fail("limit normals exist for catmull-clark and loop only");
   if (s.scheme == SubdivisionScheme::Butterfly && (!s.creases.empty() || !s.corners.empty() || !std::isnan(s.creaseAngle)))
     node.fail("butterfly subdivision takes no creases, corners or crease_angle");
-  return op;
 }
 
-SimplifyOp readSimplify(const detail::Node& node) {
-  detail::ObjectReader o(node, keysOf(specOf("simplify")));
-  o.finish();
-  SimplifyOp op;
-  SimplifyOptions& s = op.options;
-  if (auto v = o.optional("method"))
-    s.method = v->choice({"qem", "ddem"}, "simplification method") == "qem" ? SimplifyMethod::Qem : SimplifyMethod::Ddem;
-  int targets = 0;
-  if (auto v = o.optional("target_faces")) {
-    s.targetFaces = size_t(v->integer(1, int64_t(1) << 40));
-    ++targets;
-  }
-  if (auto v = o.optional("ratio")) {
-    s.ratio = v->number(0, 1);
-    if (!(s.ratio > 0 && s.ratio < 1)) v->fail("ratio must lie strictly between 0 and 1");
-    ++targets;
-  }
-  if (auto v = o.optional("max_error")) {
-    s.maxError = v->number(0, 1e30);
-    ++targets;
-  }
+void checkTogether(const detail::Node& node, const SimplifyOptions& s) {
+  const int targets = int(s.targetFaces > 0) + int(!std::isnan(s.ratio)) + int(!std::isnan(s.maxError));
   if (targets != 1) node.fail("simplify needs exactly one of \"target_faces\", \"ratio\" or \"max_error\"");
-  if (auto v = o.optional("tangent_weight")) s.tangentWeight = v->number(0, 1e9);
-  if (auto v = o.optional("curvature_weight")) s.curvatureWeight = v->number(0, 1e9);
-  if (auto v = o.optional("min_triangle_quality")) s.minTriangleQuality = v->number(0, 1);
-  return op;
 }
 
-CurvatureOp readCurvature(const detail::Node& node) {
-  detail::ObjectReader o(node, keysOf(specOf("curvature")));
-  o.finish();
-  CurvatureOp op;
-  CurvatureOptions& c = op.options;
-  if (auto v = o.optional("method"))
-    c.method = v->choice({"fit", "tensor"}, "curvature method") == "fit" ? PrincipalCurvatureMethod::Fit
-                                                                         : PrincipalCurvatureMethod::Tensor;
-  if (auto v = o.optional("rings")) c.rings = int(v->integer(1, 2));
-  if (auto v = o.optional("affine")) c.affine = v->boolean();
-  if (auto v = o.optional("smoothing")) c.smoothingIterations = int(v->integer(0, 100));
-  return op;
+void checkTogether(const detail::Node&, const CurvatureOptions&) {}
+
+void checkTogether(const detail::Node& node, const DisplaceOptions& d) {
+  if (d.edgeLength > 0 && d.edgePixels > 0) node.member("edge_pixels").fail("give \"edge_length\" or \"edge_pixels\", not both");
 }
 
-DisplaceOp readDisplace(const detail::Node& node) {
-  detail::ObjectReader o(node, keysOf(specOf("displace")));
-  o.finish();
-  DisplaceOp op;
-  DisplaceOptions& d = op.options;
-  const detail::Node texture = o.get("texture");
-  // Relative to the file the op was read from (the scene), else to the working directory.
-  std::filesystem::path path = texture.nonEmptyString();
-  if (path.is_relative() && !node.file().empty())
-    path = std::filesystem::path(node.file()).parent_path() / path;
-  d.texturePath = path.lexically_normal().string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(d.texturePath, ec))
-    texture.fail("displacement texture \"" + d.texturePath + "\" does not exist or is not a file");
-  d.texture = detail::readHeightField(d.texturePath, texture.location());
-  if (auto v = o.optional("scale")) d.scale = float(v->number(-1e6, 1e6));
-  if (auto v = o.optional("offset")) d.offset = float(v->number(-1e6, 1e6));
-  if (auto v = o.optional("edge_length")) {
-    d.edgeLength = float(v->number());
-    if (!(d.edgeLength > 0)) v->fail("expected a length > 0 (object units), or leave it out for no refinement");
-  }
-  if (auto v = o.optional("edge_pixels")) {
-    if (d.edgeLength > 0) v->fail("give \"edge_length\" or \"edge_pixels\", not both");
-    d.edgePixels = float(v->number());
-    if (!(d.edgePixels > 0)) v->fail("expected a number of pixels > 0");
-  }
-  return op;
+void checkTogether(const detail::Node& node, const ReconstructOptions& r) {
+  if (r.levels > 0 && !std::isnan(r.resolution)) node.member("resolution").fail("give \"levels\" or \"resolution\", not both");
 }
 
-ReconstructOp readReconstruct(const detail::Node& node) {
-  detail::ObjectReader o(node, keysOf(specOf("reconstruct")));
+template <class Op>
+Op readOp(const detail::Node& node) {
+  detail::ObjectReader o(node, keysOf(specOf(Op::kName)));
   o.finish();
-  ReconstructOp op;
-  ReconstructOptions& r = op.options;
-  if (auto v = o.optional("scheme"))
-    r.scheme = v->choice({"catmull-clark", "loop"}, "scheme") == "loop" ? SubdivisionScheme::Loop
-                                                                        : SubdivisionScheme::CatmullClark;
-  if (auto v = o.optional("levels")) r.levels = int(v->integer(1, 8));
-  if (auto v = o.optional("resolution")) {
-    if (r.levels > 0) v->fail("give \"levels\" or \"resolution\", not both");
-    r.resolution = v->number();
-    if (!(r.resolution > 0)) v->fail("expected a length > 0 (object units), or leave it out to follow the point spacing");
-  }
-  if (auto v = o.optional("mu")) {
-    r.mu = v->number(0, 1);
-    if (!(r.mu > 0)) v->fail("mu must be > 0: without attraction nothing moves onto the cloud");
-  }
-  if (auto v = o.optional("lambda")) r.lambda = v->number(0, 1);
-  if (auto v = o.optional("tolerance")) {
-    r.tolerance = v->number(0, 1);
-    if (!(r.tolerance > 0)) v->fail("tolerance must be > 0");
-  }
-  if (auto v = o.optional("max_iterations")) r.maxIterations = int(v->integer(1, 100000));
-  if (auto v = o.optional("target_faces")) r.targetFaces = size_t(v->integer(0, int64_t(1) << 40));
-  if (auto v = o.optional("keep_outliers")) r.removeOutliers = !v->boolean();
+  Op op;
+  forEachOption(op.options, OptionReader<decltype(op.options)>(o, op.options));
+  checkTogether(node, op.options);
   return op;
 }
 
 }  // namespace
 
 const std::vector<GeometryOpSpec>& geometryOpSpecs() {
-  static const std::vector<GeometryOpSpec> specs{
-      {"subdivide",
-       "uniform subdivision",
-       {{"scheme", Kind::String, "catmull-clark (default), loop, bilinear or butterfly"},
-        {"levels", Kind::Integer, "refinement levels, 1..8 (default 1)"},
-        {"creases", Kind::Array, "[[v0, v1, sharpness], ...]: edge creases (sharpness 10 or more: infinitely sharp)"},
-        {"corners", Kind::Array, "[[v, sharpness], ...]: sharp corner vertices"},
-        {"crease_angle", Kind::Number, "degrees: edges with a larger dihedral angle become sharp"},
-        {"boundary", Kind::String, "edge-and-corner (default) or edge-only"},
-        {"uv_interpolation", Kind::String, "none, corners-only, corners-plus1 (default), corners-plus2, boundaries, all"},
-        {"limit_normals", Kind::Boolean, "shade with the limit surface's normals (catmull-clark, loop)"}}},
-      {"simplify",
-       "edge-collapse simplification",
-       {{"method", Kind::String, "qem (default: Garland-Heckbert quadrics) or ddem (curvature-aware)"},
-        {"target_faces", Kind::Integer, "stop at this many faces"},
-        {"ratio", Kind::Number, "stop at this fraction of the faces, 0 < ratio < 1"},
-        {"max_error", Kind::Number, "stop before a collapse would cost more (relative to the bounding-box diagonal)"},
-        {"tangent_weight", Kind::Number, "ddem: weight of the normal term T (default 1)"},
-        {"curvature_weight", Kind::Number, "ddem: weight of the curvature term C (default 0: off)"},
-        {"min_triangle_quality", Kind::Number, "refuse collapses leaving triangles below this quality (default 0.05)"}}},
-      {"curvature",
-       "per-vertex curvature attributes (mean_curvature, gaussian_curvature, k1, k2, dir1, dir2, ...)",
-       {{"method", Kind::String, "principal curvatures: fit (default: least-squares fit) or tensor (Rusinkiewicz)"},
-        {"rings", Kind::Integer, "fit neighbourhood, 1 or 2 rings (default 2)"},
-        {"affine", Kind::Boolean, "also the affine normal and affine curvatures (default false)"},
-        {"smoothing", Kind::Integer, "rounds of one-ring averaging of the scalar fields (default 0)"}}},
-      {"displace",
-       "displacement along the vertex normals by a height texture",
-       {{"texture", Kind::String, "image file whose first channel is the height (read as data, repeating)"},
-        {"scale", Kind::Number, "object units per unit of texture value (default 1)"},
-        {"offset", Kind::Number, "added to the scaled height (default 0)"},
-        {"edge_length", Kind::Number, "refine until no displaced edge is longer (object units; default: no refinement)"},
-        {"edge_pixels", Kind::Number, "in a scene: refine until no displaced edge spans more pixels at the camera"}}},
-      {"reconstruct",
-       "a closed surface from a point cloud by shrink wrapping a subdivided bounding cube",
-       {{"scheme", Kind::String, "loop (default) or catmull-clark: how the cube is subdivided"},
-        {"levels", Kind::Integer, "subdivision levels of the cube, 1..8 (default: from resolution)"},
-        {"resolution", Kind::Number, "mean edge length aimed at (object units; default 2 x the mean point spacing)"},
-        {"mu", Kind::Number, "attraction to the nearest point per iteration, 0 < mu <= 1 (default 0.5)"},
-        {"lambda", Kind::Number, "tangential relaxation per iteration, 0..1 (default 0.3)"},
-        {"tolerance", Kind::Number, "settled when the RMS move falls below this x the bounding-box diagonal (default 1e-4)"},
-        {"max_iterations", Kind::Integer, "iterations per subdivision level at most (default 200)"},
-        {"target_faces", Kind::Integer, "simplify the result to this many faces (default 0: no simplification)"},
-        {"keep_outliers", Kind::Boolean, "wrap every point: do not drop isolated ones first (default false)"}}},
-  };
+  static const std::vector<GeometryOpSpec> specs = [] {
+    std::vector<GeometryOpSpec> all;
+    forEachOpType([&](auto op) { all.push_back(specFor<decltype(op)>()); });
+    return all;
+  }();
   return specs;
+}
+
+std::string geometryOpOptionsTable(const GeometryOpSpec& spec) {
+  std::string table = "| key | type | default | meaning |\n|---|---|---|---|\n";
+  for (const GeometryOpParameter& p : spec.parameters)
+    table += "| `" + p.key + "` | " + p.type + " | " + p.defaultValue + " | " + p.help + " |\n";
+  return table;
 }
 
 namespace detail {
@@ -236,13 +218,13 @@ GeometryOp readGeometryOp(const Node& node) {
   if (!node.value().contains("op")) node.fail("missing required key \"op\"");
   std::vector<std::string> ops;
   for (const GeometryOpSpec& s : geometryOpSpecs()) ops.push_back(s.op);
-  const std::string op = node.member("op").choice(ops, "geometry op");
-  // One branch per op in geometryOpSpecs().
-  if (op == "simplify") return readSimplify(node);
-  if (op == "curvature") return readCurvature(node);
-  if (op == "displace") return readDisplace(node);
-  if (op == "reconstruct") return readReconstruct(node);
-  return readSubdivide(node);
+  const std::string name = node.member("op").choice(ops, "geometry op");
+  std::optional<GeometryOp> op;
+  forEachOpType([&](auto type) {
+    using Op = decltype(type);
+    if (name == Op::kName) op = readOp<Op>(node);
+  });
+  return *op;
 }
 
 }  // namespace detail

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,14 @@ std::string dashed(std::string key) {
   for (char& c : key)
     if (c == '_') c = '-';
   return key;
+}
+
+// An option's --help line, from its declaration: what it does, its values and its default, as
+// the docs' table has them (without the table's Markdown quoting).
+std::string optionHelp(const GeometryOpParameter& p) {
+  std::string text = p.help + " [" + p.type + "; default " + p.defaultValue + "]";
+  text.erase(std::remove(text.begin(), text.end(), '`'), text.end());
+  return text;
 }
 
 struct MeshInfoArguments {
@@ -170,16 +179,15 @@ std::function<int()> addMeshCommand(CLI::App& app) {
     args->op = spec.op;
     CLI::App* cmd = mesh->add_subcommand(spec.op, "Apply the '" + spec.op + "' op (" + spec.help +
                                                       ") as a scene object's \"geometry\" list would");
-    const bool fromPoints = spec.op == "reconstruct";
-    cmd->add_option("input", args->input, fromPoints ? "Input point cloud (PLY, OBJ)" : "Input mesh (OBJ, PLY, OFF, glTF/GLB)")
+    cmd->add_option("input", args->input, spec.fromPoints ? "Input point cloud (PLY, OBJ)" : "Input mesh (OBJ, PLY, OFF, glTF/GLB)")
         ->required();
     cmd->add_option("output", args->output, "Output mesh (OBJ, PLY, OFF)")->required();
     for (const GeometryOpParameter& p : spec.parameters) {
       const std::string flag = "--" + dashed(p.key);
       if (p.kind == GeometryOpParameter::Kind::Boolean)
-        cmd->add_flag(flag, args->flags[p.key], p.help);
+        cmd->add_flag(flag, args->flags[p.key], optionHelp(p));
       else
-        cmd->add_option(flag, args->values[p.key], p.help);
+        cmd->add_option(flag, args->values[p.key], optionHelp(p));
     }
     cmd->add_flag("--ascii", args->ascii, "Write PLY as ASCII (default binary)");
     cmd->add_flag("-q,--quiet", args->quiet, "No summary");

@@ -5,9 +5,11 @@
 
 #include "geri/core/vec.h"
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/op_options.h"
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace geri {
@@ -37,11 +39,37 @@ struct CurvatureOptions {
   // vertex with fewer than 5 neighbours in one ring is fitted over two). The Fit method's affine
   // structures always use three rings or more.
   int rings = 2;
-  // Rounds of area-weighted averaging of each scalar field over the vertex and its one-ring (among
-  // vertices where the field is defined). It removes noise but, on irregular meshes, adds an error
+  // Rounds (0..100) of area-weighted averaging of each scalar field over the vertex and its one-ring
+  // (among vertices where the field is defined). It removes noise but, on irregular meshes, adds an error
   // of the order of the edge length times the field's gradient.
   int smoothingIterations = 0;
 };
+
+// The options' one declaration (op_options.h); estimateCurvature() accepts exactly these ranges.
+// `discrete` and `principal` are not scene keys (the op always computes both) but are keyed.
+template <class Options, class Visit>
+std::enable_if_t<std::is_same_v<std::remove_const_t<Options>, CurvatureOptions>> forEachOption(Options& o, Visit&& visit) {
+  static const OpOption method =
+      OpOption("method",
+               "principal curvatures by a least-squares fit over the neighbourhood, or by the Rusinkiewicz (2004) "
+               "curvature tensor; with `affine`, also how the affine structures are estimated (below)")
+          .oneOf({{"fit", int(PrincipalCurvatureMethod::Fit)}, {"tensor", int(PrincipalCurvatureMethod::Tensor)}},
+                 "curvature method");
+  static const OpOption rings =
+      OpOption("rings", "the principal fit's neighbourhood (and the co-normal construction's)").between(1, 2);
+  static const OpOption affine =
+      OpOption("affine", "also the affine-invariant normal and curvatures (defined where K > 0)");
+  static const OpOption smoothing =
+      OpOption("smoothing", "rounds of area-weighted one-ring averaging of the scalar fields").between(0, 100);
+  static const OpOption discrete = OpOption("discrete", "the discrete estimators").notAKey();
+  static const OpOption principal = OpOption("principal", "k1, k2, dir1, dir2").notAKey();
+  visit(method, o.method);
+  visit(rings, o.rings);
+  visit(affine, o.affine);
+  visit(smoothing, o.smoothingIterations);
+  visit(discrete, o.discrete);
+  visit(principal, o.principal);
+}
 
 // One entry per vertex in every vector that was computed (empty otherwise). Curvatures are in
 // inverse model units (Gaussian ones squared); unit vectors are in model space.

@@ -3,10 +3,12 @@
 #pragma once
 
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/op_options.h"
 
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace geri {
@@ -34,6 +36,39 @@ struct DisplaceOptions {
   std::function<float(const Vec3f&, const Vec3f&)> pixelsBetween;
   size_t maxFaces = 20'000'000;  // refinement stops before the mesh would pass this
 };
+
+// The options' one declaration (op_options.h); displace() accepts exactly these ranges (0 for
+// edge_length and edge_pixels: not given). The texture is keyed by its values, not its path;
+// pixelsBetween by what it measures (the scene's camera, in the cache key's context).
+template <class Options, class Visit>
+std::enable_if_t<std::is_same_v<std::remove_const_t<Options>, DisplaceOptions>> forEachOption(Options& o, Visit&& visit) {
+  static const OpOption texture =
+      OpOption("texture", "the height map, relative to the scene file").typeText("image file").mandatory();
+  static const OpOption scale = OpOption("scale", "object units per unit of texture value").between(-1e6, 1e6);
+  static const OpOption offset = OpOption("offset", "added to the scaled height").between(-1e6, 1e6);
+  static const OpOption edgeLength =
+      OpOption("edge_length", "refine until no displaced edge is longer (object units)")
+          .above(0)
+          .unsetMeans("none")
+          .outOfRange("expected a length > 0 (object units), or leave it out for no refinement");
+  static const OpOption edgePixels =
+      OpOption("edge_pixels",
+               "instead: refine until no displaced edge spans more pixels at the scene's camera (its world length "
+               "over a pixel's width at the edge's depth, from the image height that is rendered (`render.height`, "
+               "or `--resolution`) and `fov_y`; nothing behind the camera is refined, and nothing nearer than 1 % "
+               "of the distance to `look_at` counts as nearer), so near surfaces get fine triangles and far ones "
+               "coarse")
+          .above(0)
+          .unsetMeans("none")
+          .outOfRange("expected a number of pixels > 0");
+  static const OpOption maxFaces = OpOption("max_faces", "refinement stops before the mesh would pass this").notAKey();
+  visit(texture, o.texture);
+  visit(scale, o.scale);
+  visit(offset, o.offset);
+  visit(edgeLength, o.edgeLength);
+  visit(edgePixels, o.edgePixels);
+  visit(maxFaces, o.maxFaces);
+}
 
 // Triangulates `mesh`, refines it (longest edges first, each split shared by both its faces, so
 // no T-junctions arise) until no displaced edge is longer than edgeLength (or edgePixels), and moves each vertex

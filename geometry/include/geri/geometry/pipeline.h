@@ -13,40 +13,67 @@
 #include "geri/geometry/subdivide.h"
 
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
 namespace geri {
 
+// Each op: its name as the scene file writes it, a one-line summary, and its options, whose
+// keys, ranges and defaults are declared beside the options struct (forEachOption).
 struct SubdivideOp {
+  static constexpr const char* kName = "subdivide";
+  static constexpr const char* kSummary = "uniform subdivision";
   SubdivideOptions options;
 };
 
 struct SimplifyOp {
+  static constexpr const char* kName = "simplify";
+  static constexpr const char* kSummary = "edge-collapse simplification";
   SimplifyOptions options;
 };
 
 // Annotates the mesh with curvature attributes (curvature.h); put it last, since the other ops
 // drop vertex attributes.
 struct CurvatureOp {
+  static constexpr const char* kName = "curvature";
+  static constexpr const char* kSummary =
+      "per-vertex curvature attributes (mean_curvature, gaussian_curvature, k1, k2, dir1, dir2, ...)";
   CurvatureOptions options;
 };
 
 // Moves the vertices along their normals by a height texture (displace.h), after refining.
 struct DisplaceOp {
+  static constexpr const char* kName = "displace";
+  static constexpr const char* kSummary = "displacement along the vertex normals by a height texture";
   DisplaceOptions options;
 };
 
 // Makes a mesh from a point cloud (reconstruct.h): only as the first op of a pipeline that
 // starts from a cloud.
 struct ReconstructOp {
+  static constexpr const char* kName = "reconstruct";
+  static constexpr const char* kSummary =
+      "a closed surface from a point cloud by shrink wrapping a subdivided bounding cube";
   ReconstructOptions options;
 };
 
 using GeometryOp = std::variant<SubdivideOp, SimplifyOp, CurvatureOp, DisplaceOp, ReconstructOp>;
 
-// The name of an op as the scene file writes it ("subdivide", "simplify", "curvature", "displace",
-// "reconstruct").
+namespace detail {
+template <class Visit, size_t... I>
+void forEachOpTypeOf(Visit& visit, std::index_sequence<I...>) {
+  (visit(std::variant_alternative_t<I, GeometryOp>{}), ...);
+}
+}  // namespace detail
+
+// Calls visit(Op{}) once for each op type of GeometryOp, in its order.
+template <class Visit>
+void forEachOpType(Visit&& visit) {
+  detail::forEachOpTypeOf(visit, std::make_index_sequence<std::variant_size_v<GeometryOp>>{});
+}
+
+// The name of an op as the scene file writes it (its kName).
 std::string geometryOpName(const GeometryOp& op);
 
 // What one stage did, for the face count and time printed per stage.

@@ -4,26 +4,28 @@
 #pragma once
 
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/op_options.h"
 #include "geri/geometry/point_cloud.h"
 #include "geri/geometry/subdivide.h"
 
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 
 namespace geri {
 
 struct ReconstructOptions {
   // How the cube is refined, through subdivide(): CatmullClark (quads) or Loop (triangles).
   SubdivisionScheme scheme = SubdivisionScheme::Loop;
-  // The resolution, at most one of the two: `levels` subdivision levels of the cube (1..8), or
+  // The resolution, at most one of the two: `levels` subdivision levels of the cube, or
   // `resolution`, the mean edge length aimed at (scene units; levels are added while the
   // wrapped mesh's mean edge is longer than √2 × resolution, up to 8). Neither: resolution =
   // kDefaultResolutionSpacings × the cloud's mean nearest-neighbour spacing.
   int levels = 0;
   double resolution = NAN;
   // v ← v + mu·(x − v) + lambda·L_t(v): x the nearest cloud point, L_t the tangential part of
-  // the umbrella operator. 0 < mu ≤ 1, 0 ≤ lambda ≤ 1. A smaller lambda keeps vertices nearer
+  // the umbrella operator. A smaller lambda keeps vertices nearer
   // their points (a closer surface), a larger one spreads them into rounder triangles: on the
   // test shapes lambda 0.2 / 0.3 / 0.5 gave Hausdorff distances of about 0.4 / 0.6 / 1.2 % of
   // the size and least triangle qualities of about 0.001 / 0.05 / 0.03–0.25.
@@ -40,6 +42,56 @@ struct ReconstructOptions {
   // neighbours, or more than five times its median over the cloud).
   bool removeOutliers = true;
 };
+
+// The options' one declaration (op_options.h); reconstruct() accepts exactly these ranges (0
+// levels and NaN resolution: not given).
+template <class Options, class Visit>
+std::enable_if_t<std::is_same_v<std::remove_const_t<Options>, ReconstructOptions>> forEachOption(Options& o, Visit&& visit) {
+  static const OpOption scheme =
+      OpOption("scheme",
+               "how the cube is subdivided: Loop from a cube of 4 triangles per side (triangles), Catmull-Clark from "
+               "its 6 quads (quads, triangulated only to simplify)")
+          .oneOf({{"catmull-clark", int(SubdivisionScheme::CatmullClark)}, {"loop", int(SubdivisionScheme::Loop)}});
+  static const OpOption levels =
+      OpOption("levels", "subdivision levels of the cube: Loop gives 24·4^levels faces, Catmull-Clark 6·4^levels")
+          .between(1, 8)
+          .unsetMeans("from `resolution`");
+  static const OpOption resolution =
+      OpOption("resolution", "the mean edge length aimed at, in object units (not with `levels`)")
+          .above(0)
+          .unsetMeans("2 × the mean nearest-neighbour spacing of the points")
+          .outOfRange("expected a length > 0 (object units), or leave it out to follow the point spacing");
+  static const OpOption mu =
+      OpOption("mu", "attraction toward the nearest point, per iteration").between(0, 1).open(true, false);
+  static const OpOption lambda =
+      OpOption("lambda",
+               "tangential relaxation, per iteration: smaller stays closer to the points, larger makes rounder "
+               "triangles (on the test shapes 0.2 / 0.3 / 0.5 gave Hausdorff distances of about 0.4 / 0.6 / 1.2 % "
+               "of the size)")
+          .between(0, 1);
+  static const OpOption tolerance =
+      OpOption("tolerance",
+               "a level has settled when the root mean square of an iteration's vertex moves is below this × the "
+               "cloud's bounding-box diagonal")
+          .between(0, 1)
+          .open(true, false);
+  static const OpOption maxIterations =
+      OpOption("max_iterations", "iterations per level at most; a level that did not settle is reported so")
+          .between(1, 100000);
+  static const OpOption targetFaces =
+      OpOption("target_faces", "simplify to this many faces; 0 keeps the wrapped mesh").atLeast(0);
+  static const OpOption keepOutliers =
+      OpOption("keep_outliers", "wrap every point, instead of dropping isolated ones first").clears();
+  visit(scheme, o.scheme);
+  visit(levels, o.levels);
+  visit(resolution, o.resolution);
+  visit(mu, o.mu);
+  visit(lambda, o.lambda);
+  visit(tolerance, o.tolerance);
+  visit(maxIterations, o.maxIterations);
+  visit(targetFaces, o.targetFaces);
+  visit(keepOutliers, o.removeOutliers);
+}
 
 // Mesh edges of kDefaultResolutionSpacings mean point spacings: a vertex then has a few points
 // to settle on, and a cloud's noise averages out between them.

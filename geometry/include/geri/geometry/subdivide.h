@@ -3,10 +3,12 @@
 #pragma once
 
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/op_options.h"
 
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace geri {
@@ -33,7 +35,7 @@ struct CornerSharpness {
 
 struct SubdivideOptions {
   SubdivisionScheme scheme = SubdivisionScheme::CatmullClark;
-  int levels = 1;                                  // uniform refinement levels, 1..8
+  int levels = 1;                                  // uniform refinement levels
   std::vector<Crease> creases;                     // edges must exist in the mesh
   std::vector<CornerSharpness> corners;
   float creaseAngle = NAN;                         // degrees: edges whose faces meet at a larger
@@ -42,6 +44,68 @@ struct SubdivideOptions {
   UvInterpolation uvInterpolation = UvInterpolation::CornersPlus1;
   bool limitNormals = false;  // per-vertex normals of the limit surface (not for bilinear/butterfly)
 };
+
+// The largest crease or corner sharpness accepted (10 and above are all infinitely sharp).
+constexpr float kMaxSharpness = 1e6f;
+
+// The options' one declaration (op_options.h); subdivide() accepts exactly these ranges. For
+// creases and corners the range is that of each sharpness.
+template <class Options, class Visit>
+std::enable_if_t<std::is_same_v<std::remove_const_t<Options>, SubdivideOptions>> forEachOption(Options& o, Visit&& visit) {
+  static const OpOption scheme =
+      OpOption("scheme",
+               "Catmull-Clark (any polygons → quads), Loop (triangles), bilinear (any; triangle meshes stay "
+               "triangles) through OpenSubdiv; modified Butterfly (triangles, interpolating: original vertices stay "
+               "where they are; Zorin, Schröder & Sweldens 1996)")
+          .oneOf({{"catmull-clark", int(SubdivisionScheme::CatmullClark)},
+                  {"loop", int(SubdivisionScheme::Loop)},
+                  {"bilinear", int(SubdivisionScheme::Bilinear)},
+                  {"butterfly", int(SubdivisionScheme::Butterfly)}});
+  static const OpOption levels = OpOption("levels", "uniform refinement levels").between(1, 8);
+  static const OpOption creases =
+      OpOption("creases",
+               "edge creases by their two vertex indices (as in the file, after load-time repairs); sharpness 10 or "
+               "more is infinitely sharp, fractions are semi-sharp")
+          .between(0, kMaxSharpness)
+          .typeText("`[[v0, v1, sharpness], ...]`")
+          .unsetMeans("none");
+  static const OpOption corners = OpOption("corners", "sharp corner vertices")
+                                      .between(0, kMaxSharpness)
+                                      .typeText("`[[v, sharpness], ...]`")
+                                      .unsetMeans("none");
+  static const OpOption creaseAngle =
+      OpOption("crease_angle", "edges whose two faces meet at a larger angle become infinitely sharp")
+          .between(0, 180)
+          .typeText("degrees 0 to 180")
+          .unsetMeans("off");
+  static const OpOption boundary =
+      OpOption("boundary", "boundary interpolation (OpenSubdiv's `VtxBoundaryInterpolation`)")
+          .oneOf({{"edge-only", int(BoundaryInterpolation::EdgeOnly)},
+                  {"edge-and-corner", int(BoundaryInterpolation::EdgeAndCorner)}},
+                 "boundary interpolation");
+  static const OpOption uvInterpolation =
+      OpOption("uv_interpolation",
+               "how UVs (face-varying, so seams stay seams) are interpolated (OpenSubdiv's `FVarLinearInterpolation`)")
+          .oneOf({{"none", int(UvInterpolation::None)},
+                  {"corners-only", int(UvInterpolation::CornersOnly)},
+                  {"corners-plus1", int(UvInterpolation::CornersPlus1)},
+                  {"corners-plus2", int(UvInterpolation::CornersPlus2)},
+                  {"boundaries", int(UvInterpolation::Boundaries)},
+                  {"all", int(UvInterpolation::All)}},
+                 "UV interpolation");
+  static const OpOption limitNormals =
+      OpOption("limit_normals",
+               "shade with the limit surface's exact normals (catmull-clark and loop) instead of normals computed "
+               "from the refined faces");
+  visit(scheme, o.scheme);
+  visit(levels, o.levels);
+  visit(creases, o.creases);
+  visit(corners, o.corners);
+  visit(creaseAngle, o.creaseAngle);
+  visit(boundary, o.boundary);
+  visit(uvInterpolation, o.uvInterpolation);
+  visit(limitNormals, o.limitNormals);
+}
 
 // The most faces a subdivision may produce (about 6 GiB through the pipeline and the renderer).
 constexpr size_t kMaxSubdividedFaces = size_t(1) << 25;
