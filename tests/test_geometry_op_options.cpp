@@ -21,6 +21,8 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 using namespace geri;
 using namespace geri::detail;
@@ -55,6 +57,25 @@ size_t optionCount(const Options& options) {
   size_t n = 0;
   forEachOption(options, [&n](const OpOption&, const auto&) { ++n; });
   return n;
+}
+
+// Counts an aggregate's members: the most values of any type it can be brace-initialised from.
+struct AnyMember {
+  template <class T>
+  operator T() const;
+};
+template <class T, class... A>
+constexpr auto braceInitialisable(int) -> decltype(T{std::declval<A>()...}, true) {
+  return true;
+}
+template <class T, class... A>
+constexpr bool braceInitialisable(...) {
+  return false;
+}
+template <class T, class... A>
+constexpr size_t memberCount() {
+  if constexpr (braceInitialisable<T, A..., AnyMember>(0)) return memberCount<T, A..., AnyMember>();
+  else return sizeof...(A);
 }
 
 // Changes the index-th declared option of `options` to another value (not necessarily in range:
@@ -209,6 +230,22 @@ TEST_SUITE("geometry_ops") {
       }
     });
     CHECK(total >= 30);  // 8 + 7 + 6 + 6 + 9 today
+  }
+
+  TEST_CASE("every member of every options struct is declared") {
+    // A member added to an options struct without a declaration would be neither parsed nor
+    // keyed: it must be declared (or named here, with the reason it is not keyed).
+    forEachOpType([&](auto type) {
+      using Op = decltype(type);
+      using Options = decltype(Op::options);
+      static_assert(std::is_aggregate_v<Options>);
+      // DisplaceOptions::texturePath only names the texture, keyed by its values; pixelsBetween
+      // is keyed by what it measures (PixelMeasure, the key's context).
+      const size_t notKeyed = std::is_same_v<Options, DisplaceOptions> ? 2 : 0;
+      const std::string opName = Op::kName;
+      CAPTURE(opName);
+      CHECK(memberCount<Options>() == optionCount(Options{}) + notKeyed);
+    });
   }
 
   TEST_CASE("the parser and the op refuse each option just outside its declared range and accept it just inside") {
