@@ -10,6 +10,7 @@
 #include "geri/geometry/pipeline.h"
 #include "geri/geometry/shapes.h"
 #include "geri/scene/geometry_ops.h"
+#include "geri/scene/load_scene.h"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -384,6 +386,36 @@ TEST_SUITE("geometry_ops") {
         CHECK(p.key != "max_faces");
       }
     }
+  }
+
+  TEST_CASE("the pixel measure refines as the scene loader's does") {
+    // Loader and PixelMeasure give the same mesh for the same scene, bit for bit: the loader
+    // may take its measure and cache context from PixelMeasure without a changed pixel.
+    const test::ScratchDir dir;
+    const std::string ramp = dir.write("ramp.pgm", std::string("P5\n2 1\n255\n") + std::string("\x00\xff", 2));
+    const std::string text = R"({"render": {"width": 64, "height": 48},
+           "camera": {"position": [0, 1, 6], "look_at": [0, 0, -4], "fov_y": 40},
+           "materials": {"m": {}},
+           "objects": [{"name": "p", "material": "m", "shape": {"type": "plane", "size": 16},
+                        "transform": {"rotate": {"axis": [0, 1, 0], "angle": 10}},
+                        "geometry": [{"op": "displace", "texture": "ramp.pgm", "scale": 0.2, "edge_pixels": 6}]}]})";
+    const Scene scene = loadSceneFromText(text, dir.path("scene.json"));
+    GeometryOp op = parseGeometryOpOptions(R"({"op": "displace", "texture": ")" + ramp + R"(", "scale": 0.2, "edge_pixels": 6})", "t");
+    std::get<DisplaceOp>(op).options.pixelsBetween = PixelMeasure::of(scene, scene.objects[0].worldFromObject).pixelsBetween();
+    const PolygonMesh mine = runGeometryPipeline(makePlane(16), {op}, "plane");
+    const TriangleMesh& loaded = scene.objects[0].mesh;
+    CHECK(mine.faceCount() == loaded.triangleCount());
+    CHECK(mine.faceCount() > 100);  // refined
+    auto sorted = [](std::vector<Vec3f> p) {
+      std::sort(p.begin(), p.end(), [](const Vec3f& a, const Vec3f& b) {
+        return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+      });
+      p.erase(std::unique(p.begin(), p.end(), [](const Vec3f& a, const Vec3f& b) { return a == b; }), p.end());
+      return p;
+    };
+    std::vector<Vec3f> placed;
+    for (const Vec3f& p : mine.positions) placed.push_back(scene.objects[0].worldFromObject.applyToPoint(p));
+    CHECK(sorted(placed) == sorted(loaded.positions));
   }
 
   TEST_CASE("every scene field the pixel measure reads is in the cache key, and changes the measure") {
