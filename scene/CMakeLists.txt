@@ -12,8 +12,8 @@ add_library(geri_scene STATIC
   src/geometry_cache.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for
-# src/gltf_import.cpp; xxHash for the geometry cache's keys and checksums.
+# Displacement textures are read through geri_imageio's image reader (src/height_field.cpp);
+# tinygltf only for src/gltf_import.cpp; xxHash for the geometry cache's keys and checksums.
 target_link_libraries(geri_scene PUBLIC geri_geometry geri_animation
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF PkgConfig::XXHASH)
+  PRIVATE geri_imageio nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::XXHASH)
 geri_target_defaults(geri_scene)

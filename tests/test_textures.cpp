@@ -71,7 +71,7 @@ TEST_SUITE("textures") {
     const std::string checker = writeChecker(dir, 256, checks);
     // One sample per pixel: only the texture filter can average the far squares.
     const Scene scene = floorScene(checker, period, 1);
-    const ImageTextures textures(scene, dir.path("cache"));
+    const ImageTextures textures(scene.textures, dir.path("cache"));
     RenderOptions options;
     options.textures = &textures;
     const Image image = render(scene, options);
@@ -144,7 +144,7 @@ TEST_SUITE("textures") {
     writeDisplayImage(img, path);
     Scene scene;
     scene.textures = {{path, true, TextureWrap::Repeat}, {path, true, TextureWrap::Clamp}, {path, true, TextureWrap::Mirror}};
-    const ImageTextures textures(scene, dir.path("cache"));
+    const ImageTextures textures(scene.textures, dir.path("cache"));
     const double grey = std::pow((128.0 / 255 + 0.055) / 1.055, 2.4);  // the sRGB decoding, 0.2158
     auto at = [&](int texture, float s) { return textures.sample(texture, s, 0.5f, 0, 0, 0, 0).x; };
     CHECK(at(0, 0.75f) == doctest::Approx(grey).epsilon(0.01));
@@ -158,7 +158,7 @@ TEST_SUITE("textures") {
     Scene bad;
     bad.textures = {{junk, true, TextureWrap::Repeat}};
     try {
-      ImageTextures refused(bad, dir.path("cache"));
+      ImageTextures refused(bad.textures, dir.path("cache"));
       FAIL("expected an InputError");
     } catch (const InputError& e) {
       CHECK(std::string(e.what()).find("junk.png") != std::string::npos);
@@ -216,7 +216,7 @@ TEST_SUITE("textures") {
       plane.mesh.triangleMaterials.assign(plane.mesh.triangleCount(), 0);
       plane.material = 0;
       s.objects.push_back(std::move(plane));
-      const ImageTextures textures(s, dir.path("cache"));
+      const ImageTextures textures(s.textures, dir.path("cache"));
       RenderOptions options;
       options.textures = &textures;
       return render(s, options).at(4, 4, 0);

@@ -2,6 +2,7 @@
 
 #include "geri/core/error.h"
 #include "geri/core/srgb.h"
+#include "geri/imageio/image_reader.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -153,30 +154,24 @@ Image readImage(const std::string& path, PixelEncoding* encoding) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError({path, 0, 0, ""}, "file does not exist");
   if (fs::is_directory(path, ec)) throw InputError({path, 0, 0, ""}, "is a directory; expected an image file");
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::string why = OIIO::geterror();
+  ImageFileReader in(path);
+  if (!in.opened()) {
+    std::string why = in.error();
     if (why.empty()) why = "not an image format OpenImageIO reads";
     throw InputError({path, 0, 0, ""}, "cannot read image: " + why);
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1)
-    throw InputError({path, 0, 0, ""}, "unsupported image layout (" + std::to_string(spec.width) + "x" +
-                                           std::to_string(spec.height) + ", " + std::to_string(spec.nchannels) +
-                                           " channels, depth " + std::to_string(spec.depth) + ")");
-  if (int64_t(spec.width) * spec.height * spec.nchannels > (int64_t(1) << 31))
+  if (in.width() <= 0 || in.height() <= 0 || in.channelCount() <= 0 || in.depth() != 1)
+    throw InputError({path, 0, 0, ""}, "unsupported image layout (" + std::to_string(in.width()) + "x" +
+                                           std::to_string(in.height()) + ", " + std::to_string(in.channelCount()) +
+                                           " channels, depth " + std::to_string(in.depth()) + ")");
+  if (int64_t(in.width()) * in.height() * in.channelCount() > (int64_t(1) << 31))
     throw InputError({path, 0, 0, ""}, "image too large to compare");
   Image image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channelNames = spec.channelnames;
-  image.pixels.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throw InputError({path, 0, 0, ""}, "cannot read pixels: " + in->geterror());
-  if (encoding) {
-    const OIIO::TypeDesc format = spec.channelformats.empty() ? spec.format : spec.channelformats[0];
-    *encoding = format.is_floating_point() ? PixelEncoding::Linear : PixelEncoding::SRGB;
-  }
+  image.width = in.width();
+  image.height = in.height();
+  image.channelNames = in.channelNames();
+  if (!in.readPixels(image.pixels)) throw InputError({path, 0, 0, ""}, "cannot read pixels: " + in.error());
+  if (encoding) *encoding = in.storesFloat() ? PixelEncoding::Linear : PixelEncoding::SRGB;
   return image;
 }
 

@@ -92,7 +92,7 @@ std::string preparedCopy(const Texture& texture, const fs::path& folder) {
 
 }  // namespace
 
-ImageTextures::ImageTextures(const Scene& scene, const std::string& cacheFolder) : state_(std::make_unique<State>()) {
+ImageTextures::ImageTextures(const std::vector<Texture>& textures, const std::string& cacheFolder) : state_(std::make_unique<State>()) {
   fs::path folder = cacheFolder.empty() ? defaultCacheFolder() : fs::path(cacheFolder);
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -103,7 +103,7 @@ ImageTextures::ImageTextures(const Scene& scene, const std::string& cacheFolder)
   if (ec) throw RuntimeError("cannot make the texture cache folder " + folder.string() + ": " + ec.message());
   state_->system = OIIO::TextureSystem::create(false);
   state_->system->attribute("automip", 0);
-  for (const Texture& texture : scene.textures) {
+  for (const Texture& texture : textures) {
     const std::string path = preparedCopy(texture, folder);
     State::Entry entry;
     entry.handle = state_->system->get_texture_handle(OIIO::ustring(path));

@@ -49,7 +49,7 @@ int runRender(const RenderArguments& args) {
 
   // Textures are read (and MIP-mapped into the cache) before the render too.
   std::unique_ptr<ImageTextures> textures;
-  if (!scene.textures.empty()) textures = std::make_unique<ImageTextures>(scene);
+  if (!scene.textures.empty()) textures = std::make_unique<ImageTextures>(scene.textures);
 
   // The frames to render: all of the range, or with --resume those without a finished file
   // (files are written under a temporary name and renamed, so one that exists is complete).

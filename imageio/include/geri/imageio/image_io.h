@@ -3,8 +3,9 @@
 // failed or interrupted write never leaves a partial image under the final name.
 #pragma once
 
+#include "geri/core/colormap.h"
 #include "geri/core/image.h"
-#include "geri/scene/scene.h"
+#include "geri/core/pixel_type.h"
 
 #include <string>
 #include <vector>

@@ -1,15 +1,16 @@
 // The scene's textures through OpenImageIO's TextureSystem: MIP-mapped, filtered lookups.
 #pragma once
 
-#include "geri/renderer/texture_sampler.h"
-#include "geri/scene/scene.h"
+#include "geri/core/texture.h"
+#include "geri/core/texture_sampler.h"
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace geri {
 
-// Prepares every texture of `scene` before rendering: each image is converted once into a tiled,
+// Prepares every texture (a scene's Scene::textures) before rendering: each image is converted once into a tiled,
 // MIP-mapped OpenEXR in `cacheFolder` (colour textures decoded from sRGB to linear unless stored
 // as floats), named by a hash of its path, size, modification time and decoding, and reused
 // while the source is unchanged. An empty `cacheFolder` means $XDG_CACHE_HOME/geri/textures
@@ -18,7 +19,7 @@ namespace geri {
 // cache cannot be written.
 class ImageTextures final : public TextureSampler {
  public:
-  explicit ImageTextures(const Scene& scene, const std::string& cacheFolder = "");
+  explicit ImageTextures(const std::vector<Texture>& textures, const std::string& cacheFolder = "");
   ~ImageTextures() override;
   Vec3f sample(int index, float s, float t, float dsdx, float dtdx, float dsdy, float dtdy) const override;
 

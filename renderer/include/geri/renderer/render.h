@@ -2,7 +2,7 @@
 #pragma once
 
 #include "geri/core/image.h"
-#include "geri/renderer/texture_sampler.h"
+#include "geri/core/texture_sampler.h"
 #include "geri/scene/scene.h"
 
 #include <atomic>

@@ -3,6 +3,8 @@
 #pragma once
 
 #include "geri/core/colormap.h"
+#include "geri/core/pixel_type.h"  // ExrPixelType (render.pixel_type)
+#include "geri/core/texture.h"     // Texture, TextureWrap (Scene::textures)
 #include "geri/core/transform.h"
 #include "geri/core/vec.h"
 #include "geri/geometry/mesh.h"
@@ -19,8 +21,6 @@ namespace geri {
 // own distribution around the pixel centre (filter importance sampling), so every sample
 // has weight one and pixels never share samples.
 enum class PixelFilter { Box, Tent, Gaussian };
-
-enum class ExrPixelType { Half, Float };
 
 // The frames a render covers: start, start + step, … up to end (inclusive), frame k at time
 // k / fps seconds.
@@ -71,15 +71,6 @@ struct Visualization {
   Colormap colormap = Colormap::Diverging;
   float low = 0, high = 1;
   std::string legend;  // a colour-bar image to write beside the render (resolved path), or empty
-};
-
-// An image mapped onto surfaces by their UVs. Colour textures are decoded from sRGB to linear
-// (unless the file holds floats, which are linear already); data textures are read as they are.
-enum class TextureWrap { Repeat, Clamp, Mirror };
-struct Texture {
-  std::string path;  // resolved
-  bool colour = true;
-  TextureWrap wrap = TextureWrap::Repeat;
 };
 
 struct Material {

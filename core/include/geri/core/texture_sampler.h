@@ -1,5 +1,6 @@
 // What the renderer asks of textures: a filtered colour lookup over a footprint. The renderer
-// itself reads no image files; imageio/textures.h implements this with OpenImageIO.
+// itself reads no image files; imageio/textures.h implements this with OpenImageIO, and the
+// renderer sees only this interface.
 #pragma once
 
 #include "geri/core/vec.h"
