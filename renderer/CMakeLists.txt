@@ -1,9 +1,23 @@
-# The renderer: Embree scene, camera, sampling and the Phong shader.
+# The renderer, one file per concept under src/: the render loop (render.cpp) over tiles
+# (tile_renderer), the Whitted integrator (whitted_integrator, light_visibility), shading models
+# behind one interface (shading_model, phong_shading), material and texture evaluation
+# (materials), the lights (scene_lights, object_light; sampling in include/.../lights.h), the film
+# (film), the camera and the Embree scene.
 add_library(geri_renderer STATIC
+  src/render.cpp
+  src/render_memory.cpp
+  src/tile_renderer.cpp
+  src/whitted_integrator.cpp
+  src/light_visibility.cpp
+  src/shading_model.cpp
+  src/phong_shading.cpp
+  src/materials.cpp
+  src/scene_lights.cpp
+  src/object_light.cpp
+  src/film.cpp
+  src/surface_hit.cpp
   src/camera.cpp
   src/embree_scene.cpp
-  src/render.cpp
-  src/object_light.cpp
 )
 target_include_directories(geri_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(geri_renderer PUBLIC geri_scene PRIVATE embree TBB::tbb)

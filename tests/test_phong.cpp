@@ -1,3 +1,4 @@
+#include "geri/renderer/lights.h"
 #include "geri/renderer/phong.h"
 
 #include <doctest/doctest.h>

@@ -3,7 +3,7 @@
 // is their integral over the emitting surface. Private to the renderer.
 #pragma once
 
-#include "geri/renderer/phong.h"
+#include "geri/renderer/lights.h"
 #include "geri/scene/frame.h"
 #include "geri/scene/scene.h"
 

@@ -2,7 +2,6 @@
 #pragma once
 
 #include "geri/core/vec.h"
-#include "geri/scene/scene.h"
 
 #include <cmath>
 #include <cstdint>
@@ -93,9 +92,5 @@ inline Vec2f cmjSample(uint32_t s, const SampleGrid& g, uint32_t pattern) {
   r.y = std::fmin(r.y, 0x1.fffffep-1f);
   return r;
 }
-
-// Maps u in [0, 1) to an offset from the pixel centre, distributed as the filter
-// (filter importance sampling: every sample then carries weight one).
-float filterOffset(PixelFilter filter, float u);
 
 }  // namespace geri::detail

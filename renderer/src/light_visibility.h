@@ -1,0 +1,32 @@
+// Private to the renderer: the integrator's shadow rays. How much of a light sample reaches a
+// shading point past the scene's surfaces (Whitted's shadow rays: opaque surfaces block,
+// transmitting ones attenuate without refracting).
+#pragma once
+
+#include "embree_scene.h"
+#include "surface_hit.h"
+#include "geri/scene/scene.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace geri::detail {
+
+class LightVisibility {
+ public:
+  // `materials`: the frame's materials, indexed as SurfaceHit::material.
+  LightVisibility(const EmbreeScene& embree, const std::vector<Material>& materials);
+
+  // The fraction of light that reaches `origin` from `distance` along the unit `direction`: 0 or 1
+  // past opaque surfaces; through transmitting ones, the product over the surfaces crossed of
+  // (1 − opacity) + opacity·transparency. Counts the rays it traces in `shadowRays`.
+  Vec3f transmittance(Vec3f origin, const Vec3f& direction, float distance, TraceContext& context,
+                      size_t& shadowRays) const;
+
+ private:
+  const EmbreeScene& embree_;
+  const std::vector<Material>& materials_;
+  bool anyTransmits_ = false;  // some material lets shadow rays through
+};
+
+}  // namespace geri::detail

@@ -1,0 +1,40 @@
+// Private to the renderer: material and texture evaluation. A hit's shading terms — the scene
+// material's, a false-colour material's colour map of a mesh attribute, or textured terms
+// filtered over the pixel's footprint on the surface — and its shading normal bent by normal and
+// bump maps.
+#pragma once
+
+#include "surface_hit.h"
+#include "geri/core/texture_sampler.h"
+#include "geri/core/vec.h"
+#include "geri/renderer/camera.h"
+#include "geri/scene/scene.h"
+
+#include <vector>
+
+namespace geri::detail {
+
+class SurfaceMaterials {
+ public:
+  // `materials`: the frame's, indexed as SurfaceHit::material; `camera`: the frame's, whose
+  // neighbouring pixels give texture footprints; `textures` may be null when the scene has none.
+  SurfaceMaterials(const Scene& scene, const std::vector<Material>& materials, const PerspectiveCamera& camera,
+                   const TextureSampler* textures);
+
+  // The hit's shading terms: its material itself, or for a false-colour or textured one its
+  // terms at the hit, written in `scratch`. A normal or bump texture bends hit.shadingNormal.
+  const Material& at(SurfaceHit& hit, Material& scratch) const;
+
+ private:
+  const Material& texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const;
+  void bendNormal(SurfaceHit& hit, const Material& material, const Vec2f& dx, const Vec2f& dy) const;
+
+  const std::vector<Material>& materials_;
+  const PerspectiveCamera& camera_;
+  const TextureSampler* textures_;
+  int spp_;
+  // Per object and scene material: the mesh attribute a false-colour material shows, or null.
+  std::vector<std::vector<const VertexAttribute*>> visualized_;
+};
+
+}  // namespace geri::detail
