@@ -53,11 +53,9 @@ const Material& SurfaceMaterials::at(SurfaceHit& hit, Material& scratch) const {
   return scratch;
 }
 
-// A textured material's terms at the hit: kd and ka, ks, emission scaled by their textures at
-// the hit's UV (untextured where the surface has no UVs), filtered over the pixel's footprint.
-const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const {
-  copyShadingTerms(material, scratch);
-  if (!hit.hasUv) return scratch;
+// The pixel's footprint in texture coordinates: dx and dy, the (u, v) steps of one pixel in x and
+// in y at the hit.
+void SurfaceMaterials::uvFootprint(const SurfaceHit& hit, Vec2f& dx, Vec2f& dy) const {
   // The footprint (after pbrt-v4's camera-based approximation): where the rays through the
   // neighbouring pixels meet the hit's tangent plane, shrunk by the pixel's samples, which
   // already average over the pixel.
@@ -78,7 +76,8 @@ const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& ma
   // dp = du·dp/du + dv·dp/dv in the least-squares sense.
   const float uu = dot(hit.dpdu, hit.dpdu), uv = dot(hit.dpdu, hit.dpdv), vv = dot(hit.dpdv, hit.dpdv);
   const float det = uu * vv - uv * uv;
-  Vec2f dx(0, 0), dy(0, 0);
+  dx = Vec2f(0, 0);
+  dy = Vec2f(0, 0);
   if (det > 1e-30f) {
     auto solve = [&](const Vec3f& dp) {
       const float bu = dot(dp, hit.dpdu), bv = dot(dp, hit.dpdv);
@@ -87,6 +86,15 @@ const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& ma
     dx = solve(dpdx);
     dy = solve(dpdy);
   }
+}
+
+// A textured material's terms at the hit: kd and ka, ks, emission scaled by their textures at
+// the hit's UV (untextured where the surface has no UVs), filtered over the pixel's footprint.
+const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const {
+  copyShadingTerms(material, scratch);
+  if (!hit.hasUv) return scratch;
+  Vec2f dx, dy;
+  uvFootprint(hit, dx, dy);
   // Texture t runs down the image, v up the surface.
   auto lookup = [&](int texture) {
     return textures_->sample(texture, hit.uv.x, 1.0f - hit.uv.y, dx.x, -dx.y, dy.x, -dy.y);

@@ -26,6 +26,7 @@ class SurfaceMaterials {
   const Material& at(SurfaceHit& hit, Material& scratch) const;
 
  private:
+  void uvFootprint(const SurfaceHit& hit, Vec2f& dx, Vec2f& dy) const;
   const Material& texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const;
   void bendNormal(SurfaceHit& hit, const Material& material, const Vec2f& dx, const Vec2f& dy) const;
 
