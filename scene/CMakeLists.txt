@@ -2,16 +2,24 @@
 add_library(geri_scene STATIC
   src/json_document.cpp
   src/load_scene.cpp
+  src/sections/render_section.cpp
+  src/sections/camera_section.cpp
+  src/sections/materials_section.cpp
+  src/sections/lights_section.cpp
+  src/sections/objects_section.cpp
+  src/sections/animation_section.cpp
+  src/geometry_stage.cpp
   src/geometry_ops.cpp
   src/height_field.cpp
   src/motion.cpp
   src/frame.cpp
   src/object_mesh.cpp
   src/gltf_import.cpp
-  src/animation_reader.cpp
   src/geometry_cache.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The scene file's sections (src/sections/) include the loader's private headers from src/.
+target_include_directories(geri_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OpenImageIO only for displacement textures (src/height_field.cpp), tinygltf only for
 # src/gltf_import.cpp; xxHash for the geometry cache's keys and checksums.
 target_link_libraries(geri_scene PUBLIC geri_geometry geri_animation

@@ -1,6 +1,7 @@
-// Private to the scene module: the scene format's "animation" blocks (docs/scene-format.md,
-// "Animation") into the motion model of motion.h. Every key is checked as the rest of the
-// format is: located errors, unknown keys refused.
+// Private to the scene loader, the animation section: the "animation" blocks of the camera,
+// lights, materials and objects sections (docs/scene-format.md, "Animation") into the motion
+// model of motion.h. Every key is checked as the rest of the format is: located errors,
+// unknown keys refused.
 #pragma once
 
 #include "geri/scene/scene.h"

@@ -1,4 +1,4 @@
-#include "animation_reader.h"
+#include "sections/animation_section.h"
 
 #include "geri/animation/spacetime.h"
 

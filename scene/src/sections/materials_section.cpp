@@ -1,0 +1,207 @@
+#include "sections/materials_section.h"
+
+#include "geri/geometry/curvature.h"
+#include "sections/animation_section.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace geri::detail {
+
+void readMaterialsSection(const Node& node, const SceneFile& file, Scene& scene, MaterialTable& table) {
+  node.expectObject();
+  for (auto it = node.value().begin(); it != node.value().end(); ++it) {
+    const Node m = node.member(it.key());
+    ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "reflectivity", "transparency", "ior", "opacity",
+                       "kd_texture", "ks_texture", "emission_texture", "normal_texture", "bump_texture",
+                       "bump_scale", "wrap", "visualize", "range", "colormap", "legend", "animation"});
+    o.finish();
+    Material mat;
+    mat.name = it.key();
+    TextureWrap wrap = TextureWrap::Repeat;
+    if (auto v = o.optional("wrap")) {
+      const std::string w = v->choice({"repeat", "clamp", "mirror"}, "wrap mode");
+      wrap = w == "repeat" ? TextureWrap::Repeat : w == "clamp" ? TextureWrap::Clamp : TextureWrap::Mirror;
+    }
+    auto texture = [&](const char* key, bool colour = true) {
+      const Node t = m.member(key);
+      Texture tex;
+      tex.path = file.resolve(t.nonEmptyString());
+      tex.colour = colour;
+      tex.wrap = wrap;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(tex.path, ec))
+        t.fail("texture file \"" + tex.path + "\" does not exist or is not a file");
+      for (size_t i = 0; i < scene.textures.size(); ++i)
+        if (scene.textures[i].path == tex.path && scene.textures[i].colour == tex.colour && scene.textures[i].wrap == tex.wrap)
+          return int(i);
+      scene.textures.push_back(tex);
+      return int(scene.textures.size() - 1);
+    };
+    if (o.has("kd_texture")) {
+      mat.kdTexture = texture("kd_texture");
+      mat.kd = Vec3f(1.0f);
+    }
+    if (o.has("ks_texture")) {
+      mat.ksTexture = texture("ks_texture");
+      mat.ks = Vec3f(1.0f);
+    }
+    if (o.has("emission_texture")) {
+      mat.emissionTexture = texture("emission_texture");
+      mat.emission = Vec3f(1.0f);
+    }
+    if (o.has("normal_texture")) mat.normalTexture = texture("normal_texture", false);
+    if (o.has("bump_texture")) mat.bumpTexture = texture("bump_texture", false);
+    if (auto v = o.optional("bump_scale")) {
+      if (mat.bumpTexture < 0) v->fail("\"bump_scale\" belongs to a material with a \"bump_texture\"");
+      mat.bumpScale = float(v->number(-1e6, 1e6));
+    }
+    if (o.has("wrap") && !mat.textured())
+      m.member("wrap").fail("\"wrap\" belongs to a material with a texture");
+    if (auto v = o.optional("kd")) mat.kd = v->colour();
+    mat.ka = mat.kd;
+    if (auto v = o.optional("ka")) mat.ka = v->colour();
+    if (auto v = o.optional("ks")) mat.ks = v->colour();
+    if (auto v = o.optional("shininess")) mat.shininess = float(v->number(0, 1e6));
+    if (auto v = o.optional("emission")) mat.emission = v->colour();
+    if (auto v = o.optional("reflectivity")) mat.reflectivity = v->unitColour();
+    if (auto v = o.optional("transparency")) mat.transparency = v->unitColour();
+    if (auto v = o.optional("ior")) mat.ior = float(v->number(0.1, 10));
+    if (auto v = o.optional("opacity")) mat.opacity = float(v->number(0, 1));
+    for (int c = 0; c < 3; ++c)
+      if (mat.reflectivity[c] + mat.transparency[c] > 1.0f)
+        m.fail("\"reflectivity\" + \"transparency\" exceeds 1 in a channel; expected at most 1, as they split one ray's weight");
+    if (auto v = o.optional("visualize")) {
+      mat.visualize.attribute = v->nonEmptyString();
+      table.visualized.push_back({int(scene.materials.size()), m});
+      if (auto c = o.optional("colormap"))
+        mat.visualize.colormap =
+            c->choice({"diverging", "sequential"}, "colour map") == "diverging" ? Colormap::Diverging : Colormap::Sequential;
+      if (auto r = o.optional("range")) {
+        r->expectArray();
+        if (r->size() != 2) r->fail("expected [low, high]");
+        mat.visualize.low = float(r->element(0).number());
+        mat.visualize.high = float(r->element(1).number());
+        if (!(mat.visualize.low < mat.visualize.high)) r->fail("expected low < high");
+        table.explicitRange.insert(int(scene.materials.size()));
+      }
+      if (auto l = o.optional("legend")) mat.visualize.legend = file.resolve(l->nonEmptyString());
+    } else {
+      if (o.has("range")) m.member("range").fail("\"range\" belongs to a \"visualize\" material");
+      if (o.has("colormap")) m.member("colormap").fail("\"colormap\" belongs to a \"visualize\" material");
+      if (o.has("legend")) m.member("legend").fail("\"legend\" belongs to a \"visualize\" material");
+    }
+    if (auto a = o.optional("animation")) {
+      if (!mat.visualize.attribute.empty()) a->fail("a \"visualize\" material takes its colours from the attribute; it cannot be animated");
+      scene.materialMotions.resize(scene.materials.size() + 1);
+      scene.materialMotions.back() = readMaterialAnimation(*a);
+    }
+    table.byName[mat.name] = int(scene.materials.size());
+    scene.materials.push_back(mat);
+  }
+}
+
+int materialByName(const Node& node, const MaterialTable& table) {
+  const std::string name = node.string();
+  auto it = table.byName.find(name);
+  if (it == table.byName.end()) {
+    std::vector<std::string> names;
+    for (const auto& [n, idx] : table.byName) names.push_back(n);
+    node.fail("material \"" + name + "\" is not defined" + didYouMean(name, names) +
+              (names.empty() ? "; the scene defines no materials" : "; expected one of " + joinQuoted(names)));
+  }
+  return it->second;
+}
+
+void assignObjectMaterials(const Node& objectNode, const PolygonMesh& source, const std::string& meshPath, Object& object,
+                           Scene& scene, MaterialTable& table) {
+  const size_t triangleCount = object.mesh.triangleCount();
+  if (object.material >= 0) {
+    object.mesh.triangleMaterials.assign(triangleCount, object.material);
+    return;
+  }
+  if (source.materials.empty() || object.mesh.triangleMaterials.size() != triangleCount)
+    objectNode.fail("missing required key \"material\" (the mesh brings no materials of its own)");
+  std::vector<int> sceneIndex(source.materials.size());
+  for (size_t m = 0; m < source.materials.size(); ++m) {
+    const std::string key = meshPath + "#" + std::to_string(m);
+    auto it = table.meshMaterialCopies.find(key);
+    if (it == table.meshMaterialCopies.end()) {
+      Material mat;
+      const MeshMaterial& mm = source.materials[m];
+      mat.name = object.name + "/" + mm.name;
+      mat.ka = mm.ka;
+      mat.kd = mm.kd;
+      mat.ks = mm.ks;
+      mat.shininess = mm.shininess;
+      mat.emission = mm.emission;
+      it = table.meshMaterialCopies.emplace(key, int(scene.materials.size())).first;
+      scene.materials.push_back(mat);
+    }
+    sceneIndex[m] = it->second;
+  }
+  for (size_t t = 0; t < triangleCount; ++t) {
+    const int32_t local = object.mesh.triangleMaterials[t];
+    if (local < 0)
+      objectNode.fail("the mesh gives no material for some of its faces; add \"material\" to the object");
+    object.mesh.triangleMaterials[t] = sceneIndex[size_t(local)];
+  }
+}
+
+void checkVisualizations(Scene& scene, const MaterialTable& table) {
+  for (const auto& [index, node] : table.visualized) {
+    Material& material = scene.materials[size_t(index)];
+    const std::string& name = material.visualize.attribute;
+    std::vector<float> values;
+    bool used = false;
+    for (const Object& object : scene.objects) {
+      const bool usesIt = object.material == index ||
+                          std::find(object.mesh.triangleMaterials.begin(), object.mesh.triangleMaterials.end(), index) !=
+                              object.mesh.triangleMaterials.end();
+      if (!usesIt) continue;
+      used = true;
+      if (object.kind == ShapeKind::Sphere)
+        node.fail("material \"" + material.name + "\" shows the attribute \"" + name + "\", but object \"" +
+                  object.name + "\" is an exact sphere without vertex attributes; use a mesh");
+      const VertexAttribute* attribute = nullptr;
+      const VertexAttribute* valid = nullptr;
+      for (const VertexAttribute& a : object.mesh.vertexAttributes) {
+        if (a.name == name) attribute = &a;
+        if (a.name == curvature_names::kValid) valid = &a;
+      }
+      if (!attribute)
+        node.fail("material \"" + material.name + "\" shows the attribute \"" + name + "\", which object \"" +
+                  object.name + "\"'s mesh does not have (a {\"op\": \"curvature\"} geometry step adds curvature attributes)");
+      if (attribute->components != 1)
+        node.fail("material \"" + material.name + "\" shows \"" + name + "\", which has " +
+                  std::to_string(attribute->components) + " components; expected a scalar attribute");
+      for (size_t v = 0; v < attribute->values.size(); ++v) {
+        if (valid && valid->values[v] == 0.0f) continue;
+        if (std::isfinite(attribute->values[v])) values.push_back(attribute->values[v]);
+      }
+    }
+    if (!used || table.explicitRange.count(index) || values.empty()) continue;
+    // The automatic range ignores the extreme 2 % on each side (lone spikes at creases and
+    // corners would otherwise wash the rest out): symmetric about 0 for the diverging map.
+    auto quantile = [&](double q) {
+      const size_t k = std::min(values.size() - 1, size_t(q * double(values.size() - 1)));
+      std::nth_element(values.begin(), values.begin() + ptrdiff_t(k), values.end());
+      return values[k];
+    };
+    float low, high;
+    if (material.visualize.colormap == Colormap::Diverging) {
+      for (float& v : values) v = std::fabs(v);
+      high = quantile(0.98);
+      low = -high;
+    } else {
+      low = quantile(0.02);
+      high = quantile(0.98);
+    }
+    if (!(high > low)) high = low + 1;
+    material.visualize.low = low;
+    material.visualize.high = high;
+  }
+}
+
+}  // namespace geri::detail
