@@ -2,6 +2,13 @@
 add_library(geri_scene STATIC
   src/json_document.cpp
   src/load_scene.cpp
+  src/sections/render_section.cpp
+  src/sections/camera_section.cpp
+  src/sections/materials_section.cpp
+  src/sections/lights_section.cpp
+  src/sections/objects_section.cpp
+  src/sections/animation_section.cpp
+  src/geometry_stage.cpp
   src/geometry_ops.cpp
   src/height_field.cpp
   src/motion.cpp
@@ -12,11 +19,12 @@ add_library(geri_scene STATIC
   src/gltf_animation.cpp
   src/gltf_materials.cpp
   src/gltf_lights_cameras.cpp
-  src/animation_reader.cpp
   src/geometry_cache.cpp
   src/geometry_ops_pixel_measure.cpp
 )
 target_include_directories(geri_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The scene file's sections (src/sections/) include the loader's private headers from src/.
+target_include_directories(geri_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Displacement textures are read through geri_imageio's image reader (src/height_field.cpp);
 # tinygltf only for the glTF import (src/gltf_*.cpp); xxHash for the geometry cache's keys and
 # checksums.

@@ -388,9 +388,10 @@ TEST_SUITE("geometry_ops") {
     }
   }
 
-  TEST_CASE("the pixel measure refines as the scene loader's does") {
-    // Loader and PixelMeasure give the same mesh for the same scene, bit for bit: the loader
-    // may take its measure and cache context from PixelMeasure without a changed pixel.
+  TEST_CASE("a scene object's edge_pixels displacement is refined by the PixelMeasure of its placement") {
+    // The loader's geometry stage and the pipeline run by hand with PixelMeasure give the same
+    // mesh, bit for bit: the measure is the one the stage uses, of the rendered image's height,
+    // the camera and the object's transform.
     const test::ScratchDir dir;
     const std::string ramp = dir.write("ramp.pgm", std::string("P5\n2 1\n255\n") + std::string("\x00\xff", 2));
     const std::string text = R"({"render": {"width": 64, "height": 48},
