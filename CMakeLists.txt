@@ -22,12 +22,13 @@ include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 include(cmake/Fuzz.cmake)
 
+# In the order they depend on each other: the pipeline's data flow (docs/architecture.md).
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(animation)
+add_subdirectory(imageio)
 add_subdirectory(scene)
 add_subdirectory(renderer)
-add_subdirectory(imageio)
 add_subdirectory(compare)
 add_subdirectory(tools)
 
