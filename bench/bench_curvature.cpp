@@ -19,7 +19,7 @@
 //
 //   build/bin/bench_curvature [--sizes 1000,4000,16000,64000,256000] [--repeats K] [--no-timing]
 //   build/bin/bench_curvature --affine [--sizes ...]   only the affine tables, at the given sizes
-#include "../geometry/src/curvature_test_surfaces.h"
+#include "geometry/fixtures/curvature_test_surfaces.h"
 #include "geri/geometry/curvature.h"
 
 #include <tbb/global_control.h>

@@ -12,7 +12,7 @@
 #include "geri/geometry/point_cloud.h"
 #include "geri/geometry/reconstruct.h"
 
-#include "point_kd_tree.h"
+#include "spatial/point_kd_tree.h"
 
 #include <algorithm>
 #include <array>

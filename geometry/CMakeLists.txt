@@ -1,9 +1,14 @@
-# The geometry stage: meshes, their readers, checks and the per-object pipeline.
+# The geometry stage: meshes, their readers, checks and the per-object pipeline. Sources are
+# grouped by family under src/; the private headers of one family are included from the others
+# as "<family>/<header>.h" (src/ is a private include directory).
 add_library(geri_geometry STATIC
-  src/mesh_ops.cpp
-  src/halfedge_mesh.cpp
-  src/shapes.cpp
   src/pipeline.cpp
+  # mesh: the mesh types, their checks and conversions, built-in shapes
+  src/mesh/mesh_ops.cpp
+  src/mesh/halfedge_mesh.cpp
+  src/mesh/shapes.cpp
+  src/mesh/vertex_adjacency.cpp
+  # io: one reader per format, the writer
   src/io/read_mesh.cpp
   src/io/read_obj.cpp
   src/io/read_ply.cpp
@@ -11,23 +16,39 @@ add_library(geri_geometry STATIC
   src/io/read_gltf.cpp
   src/io/gltf_layout.cpp
   src/io/write_mesh.cpp
-  src/subdivide.cpp
-  src/butterfly.cpp
-  src/simplify.cpp
-  src/surface_compare.cpp
-  src/curvature.cpp
-  src/curvature_attributes.cpp
-  src/curvature_fan.cpp
-  src/curvature_mesh.cpp
-  src/curvature_tensor.cpp
-  src/curvature_fit.cpp
-  src/curvature_affine.cpp
-  src/curvature_affine_fit.cpp
-  src/displace.cpp
-  src/patches.cpp
-  src/point_kd_tree.cpp
-  src/reconstruct.cpp
+  # spatial: nearest-point indices over triangles and points
+  src/spatial/triangle_bvh.cpp
+  src/spatial/point_kd_tree.cpp
+  # subdivision: OpenSubdiv's schemes, modified Butterfly
+  src/subdivision/subdivide.cpp
+  src/subdivision/butterfly.cpp
+  # simplification: QEM and DDEM edge collapse
+  src/simplification/simplify.cpp
+  # compare: Metro surface distance
+  src/compare/surface_compare.cpp
+  # curvature: the estimators and their per-vertex attributes
+  src/curvature/curvature.cpp
+  src/curvature/curvature_attributes.cpp
+  src/curvature/curvature_fan.cpp
+  src/curvature/curvature_mesh.cpp
+  src/curvature/curvature_tensor.cpp
+  src/curvature/curvature_fit.cpp
+  src/curvature/curvature_affine.cpp
+  src/curvature/curvature_affine_fit.cpp
+  # surfaces: displacement, bicubic patches
+  src/surfaces/displace.cpp
+  src/surfaces/patches.cpp
+  # reconstruction: point cloud to mesh
+  src/reconstruction/reconstruct.cpp
 )
-target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb nanoflann::nanoflann)
 geri_target_defaults(geri_geometry)
+
+# The library's private headers (src/<family>/*_internal.h, spatial/, common/) for the tests and
+# benchmarks that check internal pieces on their own (point–triangle distance, the BVH, the k-d
+# tree, the curvature estimators). Nothing else links it: the public API stays include/ alone.
+add_library(geri_geometry_internal INTERFACE)
+target_include_directories(geri_geometry_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(geri_geometry_internal INTERFACE geri_geometry)

@@ -6,7 +6,7 @@
 #include "geri/renderer/camera.h"
 #include "geri/renderer/render.h"
 
-#include "../geometry/src/vec3d.h"  // the geometry stage's double-precision vector, for the closed-form tracers
+#include "common/vec3d.h"  // the geometry stage's double-precision vector, for the closed-form tracers
 
 #include <doctest/doctest.h>
 

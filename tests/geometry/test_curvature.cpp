@@ -10,8 +10,8 @@
 #include "geri/core/error.h"
 #include "geri/geometry/curvature.h"
 
-#include "../../geometry/src/curvature_internal.h"
-#include "../../geometry/src/curvature_test_surfaces.h"
+#include "curvature/curvature_internal.h"
+#include "geometry/fixtures/curvature_test_surfaces.h"
 
 #include <doctest/doctest.h>
 

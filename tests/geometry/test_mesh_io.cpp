@@ -6,8 +6,8 @@
 
 #include <doctest/doctest.h>
 
-#include "../read_mesh_error.h"
-#include "../scratch_dir.h"
+#include "read_mesh_error.h"
+#include "scratch_dir.h"
 
 #include <algorithm>
 #include <array>

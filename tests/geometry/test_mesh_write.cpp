@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "../scratch_dir.h"
+#include "scratch_dir.h"
 
 #include <algorithm>
 #include <chrono>

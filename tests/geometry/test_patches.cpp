@@ -5,7 +5,7 @@
 #include "geri/core/error.h"
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/patches.h"
-#include "../scene_text.h"
+#include "scene_text.h"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>

@@ -10,9 +10,9 @@
 #include "geri/geometry/reconstruct.h"
 #include "geri/scene/load_scene.h"
 
-#include "../../geometry/src/point_kd_tree.h"
-#include "../../geometry/src/surface_compare_internal.h"
-#include "../scratch_dir.h"
+#include "scratch_dir.h"
+#include "spatial/point_kd_tree.h"
+#include "spatial/triangle_bvh.h"
 
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>
@@ -168,7 +168,8 @@ std::vector<uint32_t> triangles(const PolygonMesh& mesh) {
 }
 
 Errors measure(const PolygonMesh& mesh, const Surface& surface, const std::vector<Vec3f>& onSurface) {
-  using namespace geri::surface_compare_detail;
+  using geri::detail::TriangleBvh;
+  using geri::detail::Vec3d;
   Errors e;
   for (const Vec3f& v : mesh.positions) e.vertexToSurface = std::max(e.vertexToSurface, surface.distance(v));
   const TriangleBvh bvh(mesh.positions, triangles(mesh));

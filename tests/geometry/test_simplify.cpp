@@ -8,7 +8,7 @@
 #include "geri/geometry/simplify.h"
 #include "geri/geometry/surface_compare.h"
 
-#include "../../geometry/src/simplify_internal.h"
+#include "simplification/simplify_internal.h"
 
 #include <doctest/doctest.h>
 

@@ -4,7 +4,9 @@
 #include "geri/core/error.h"
 #include "geri/geometry/surface_compare.h"
 
-#include "../../geometry/src/surface_compare_internal.h"
+#include "common/point_triangle_distance.h"
+#include "compare/surface_compare_internal.h"
+#include "spatial/triangle_bvh.h"
 
 #include <doctest/doctest.h>
 
@@ -25,7 +27,7 @@ using geri::PolygonMesh;
 using geri::SurfaceCompareOptions;
 using geri::SurfaceDistance;
 using geri::Vec3f;
-namespace detail = geri::surface_compare_detail;
+namespace detail = geri::detail;
 using detail::Vec3d;
 
 // Flips every face whose normal points against `outward(centroid)`.
@@ -212,7 +214,7 @@ TEST_CASE("BVH nearest point equals brute force over a random triangle soup") {
 TEST_CASE("discrete |k1|+|k2| of a fine sphere is 2/r at its vertices") {
   for (float r : {1.0f, 2.5f}) {
     const PolygonMesh m = icosphere(5, r);
-    const std::vector<double> c = detail::vertexAbsoluteCurvatures(m.positions, m.faceIndices);
+    const std::vector<double> c = geri::surface_compare_detail::vertexAbsoluteCurvatures(m.positions, m.faceIndices);
     std::vector<int> valence(m.positions.size(), 0);
     for (uint32_t v : m.faceIndices) ++valence[v];
     double worstRegular = 0, worstIrregular = 0, meanError = 0;
@@ -232,7 +234,7 @@ TEST_CASE("discrete |k1|+|k2| of a fine sphere is 2/r at its vertices") {
 
 TEST_CASE("curvature of a flat grid is zero inside and at the boundary") {
   PolygonMesh m = square();
-  const std::vector<double> c = detail::vertexAbsoluteCurvatures(m.positions, {0, 1, 2, 0, 2, 3});
+  const std::vector<double> c = geri::surface_compare_detail::vertexAbsoluteCurvatures(m.positions, {0, 1, 2, 0, 2, 3});
   for (double k : c) CHECK(k == doctest::Approx(0.0).epsilon(1e-12));
 }
 

@@ -1,5 +1,7 @@
-// The half-edge mesh the geometry stages share for topology: vertex → one outgoing half-edge,
-// face → one of its half-edges, half-edge → next, twin, face, target vertex. Boundaries are
+// A half-edge mesh: vertex → one outgoing half-edge, face → one of its half-edges, half-edge →
+// next, twin, face, target vertex. The modified Butterfly scheme and prepareMesh's validation
+// use it; the other algorithms walk one-rings through the shared compressed-row adjacency
+// (geometry/src/mesh/vertex_adjacency.h) instead. Boundaries are
 // closed by explicit boundary half-edges (face == kInvalid), so every half-edge has a twin and
 // boundary loops can be walked like faces. Built from a PolygonMesh after validation and the
 // safe repairs (see MeshValidation); converted back for the renderer and for writing files.
@@ -34,7 +36,7 @@ struct MeshValidation {
 };
 
 // Per-vertex and per-corner (per half-edge, for the half-edge that points at the corner's
-// vertex inside its face) attributes by name: "normal", "uv", and later stages' fields.
+// vertex inside its face) attributes by name: "normal", "uv".
 // Per-corner arrays have one value per half-edge; boundary half-edges (no corner) hold T{}.
 template <class T>
 using AttributeMap = std::map<std::string, std::vector<T>>;
@@ -81,7 +83,6 @@ class HalfEdgeMesh {
   Vec3f& position(Index v) { return positions_[v]; }
   const std::vector<Vec3f>& positions() const { return positions_; }
 
-  const HalfEdge& halfEdge(Index h) const { return halfEdges_[h]; }
   Index next(Index h) const { return halfEdges_[h].next; }
   Index twin(Index h) const { return halfEdges_[h].twin; }
   Index face(Index h) const { return halfEdges_[h].face; }
@@ -133,7 +134,6 @@ class HalfEdgeMesh {
   long genus() const;
 
   AttributeMap<Vec3f> vertexVec3;    // "normal", ...
-  AttributeMap<float> vertexFloat;   // later: "curvature:mean", ...
   AttributeMap<Vec3f> cornerVec3;    // "normal" when normals were per corner
   AttributeMap<Vec2f> cornerVec2;    // "uv" (per corner, so seams stay seams)
   // Per-face material index (empty or one per face), carried through as PolygonMesh has it.

@@ -3,7 +3,7 @@
 #include "geri/core/cubic_basis.h"
 #include "geri/core/error.h"
 #include "geri/geometry/subdivide.h"
-#include "vec3d.h"
+#include "common/vec3d.h"
 
 #include <algorithm>
 #include <cmath>

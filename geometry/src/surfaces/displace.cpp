@@ -92,6 +92,8 @@ PolygonMesh displace(const PolygonMesh& mesh, const DisplaceOptions& options, co
     // Rounds of splitting every edge too long once displaced (by the normals of the current
     // mesh), each edge at its midpoint, shared by both faces; a face then splits by how many
     // of its edges did (1: two triangles, 2: three, 3: four), so the mesh stays conforming.
+    // Each round needs edges, not one-rings, of a mesh that the previous round changed: a map
+    // from edge to midpoint, rather than the shared vertex adjacency, which would be rebuilt per round.
     for (int round = 0; round < 32; ++round) {
       const std::vector<Vec3f> normals = vertexNormals(positions, tris);
       auto displaced = [&](uint32_t v) { return positions[v] + heightOf(v) * normals[v]; };

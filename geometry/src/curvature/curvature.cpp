@@ -4,7 +4,7 @@
 // curvature_affine.cpp, the shared adjacency in curvature_mesh.cpp.
 #include "geri/geometry/curvature.h"
 
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 #include "geri/core/error.h"
 
 #include <tbb/blocked_range.h>

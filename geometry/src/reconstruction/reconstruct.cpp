@@ -28,8 +28,9 @@
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/simplify.h"
 
-#include "point_kd_tree.h"
-#include "surface_compare_internal.h"
+#include "mesh/vertex_adjacency.h"
+#include "spatial/point_kd_tree.h"
+#include "spatial/triangle_bvh.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -171,35 +172,6 @@ PolygonMesh boundingCube(const Vec3f& centre, float half, bool triangles, std::v
   return cube;
 }
 
-// Each vertex's neighbours along edges, in compressed rows.
-struct OneRings {
-  std::vector<uint32_t> offsets;  // vertexCount + 1
-  std::vector<uint32_t> neighbours;
-};
-
-OneRings oneRings(const PolygonMesh& mesh) {
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  edges.reserve(mesh.cornerCount() * 2);
-  size_t corner = 0;
-  for (uint32_t size : mesh.faceSizes) {
-    for (uint32_t i = 0; i < size; ++i) {
-      const uint32_t a = mesh.faceIndices[corner + i], b = mesh.faceIndices[corner + (i + 1) % size];
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-    corner += size;
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  OneRings rings;
-  rings.offsets.assign(mesh.positions.size() + 1, 0);
-  for (const auto& e : edges) ++rings.offsets[e.first + 1];
-  for (size_t v = 0; v < mesh.positions.size(); ++v) rings.offsets[v + 1] += rings.offsets[v];
-  rings.neighbours.reserve(edges.size());
-  for (const auto& e : edges) rings.neighbours.push_back(e.second);
-  return rings;
-}
-
 struct WrapResult {
   int iterations = 0;
   bool settled = false;
@@ -208,7 +180,7 @@ struct WrapResult {
 // Attraction and tangential relaxation on `mesh` (its topology fixed) until the RMS move of an
 // iteration is below `settledMove`, or maxIterations.
 WrapResult wrap(PolygonMesh& mesh, const PointKdTree& tree, const ReconstructOptions& options, double settledMove) {
-  const OneRings rings = oneRings(mesh);
+  const detail::VertexAdjacency rings = detail::polygonAdjacency(mesh, detail::AdjacencyRows::CornersAndNeighbours);
   const size_t n = mesh.positions.size();
   std::vector<Vec3f> next(n);
   std::vector<uint32_t> nearest(n), claims(tree.size(), 0);
@@ -232,7 +204,7 @@ WrapResult wrap(PolygonMesh& mesh, const PointKdTree& tree, const ReconstructOpt
             const float share = claimed > kSharedClaims ? float(kSharedClaims) / float(claimed) : 1.0f;
             const Vec3f attraction = share * (tree.points()[nearest[v]] - p);
             Vec3f centroid(0.0f);
-            const uint32_t first = rings.offsets[v], last = rings.offsets[v + 1];
+            const uint32_t first = rings.neighbourStart[v], last = rings.neighbourStart[v + 1];
             for (uint32_t i = first; i < last; ++i) centroid += mesh.positions[rings.neighbours[i]];
             const Vec3f umbrella = last > first ? centroid / float(last - first) - p : Vec3f(0.0f);
             const Vec3f tangential = umbrella - dot(umbrella, normals[v]) * normals[v];
@@ -281,8 +253,8 @@ PolygonMesh triangulated(const PolygonMesh& mesh) {
 
 // The result's distances to the cloud, into `stats`.
 void measure(const PolygonMesh& mesh, const PointKdTree& tree, ReconstructStats& stats) {
-  using surface_compare_detail::TriangleBvh;
-  using surface_compare_detail::Vec3d;
+  using detail::TriangleBvh;
+  using detail::Vec3d;
   const PolygonMesh triangles = triangulated(mesh);
   const TriangleBvh bvh(triangles.positions, triangles.faceIndices);
   const std::vector<Vec3f>& points = tree.points();

@@ -1,4 +1,4 @@
-#include "point_kd_tree.h"
+#include "spatial/point_kd_tree.h"
 
 #include <nanoflann.hpp>
 

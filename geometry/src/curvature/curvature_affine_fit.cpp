@@ -19,7 +19,7 @@
 // (∂_u, ∂_v) as (S_a)^k_l = −∂_l ξ^k. Its trace/2, determinant and eigenvalues are H_a, K_a and
 // the affine principal curvatures. Check: a sphere of radius r has F = I/r at the origin,
 // h_uuuu = 3/r³, h_uuvv = 1/r³, giving ξ = r^(−1/2)·n and S_a = r^(−3/2)·I.
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>

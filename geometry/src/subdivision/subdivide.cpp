@@ -8,7 +8,8 @@
 // the only copies are the ones the output needs.
 #include "geri/geometry/subdivide.h"
 
-#include "subdivide_internal.h"
+#include "mesh/vertex_adjacency.h"
+#include "subdivision/subdivide_internal.h"
 
 #include "geri/core/error.h"
 #include "geri/geometry/mesh_ops.h"
@@ -97,12 +98,13 @@ void refineLevels(int levels, const T* base, std::vector<T>& last, Count count, 
   }
 }
 
-// The corners around each vertex in compressed rows (corners of v: corner[first[v] .. first[v+1])),
-// with each corner's face: enough to walk the mesh's edges without a halfedge structure.
+// The corners around each vertex (the shared adjacency's corner rows) with each corner's face:
+// enough to walk the mesh's edges without a halfedge structure.
 class CornerTable {
  public:
   explicit CornerTable(const PolygonMesh& mesh)
-      : index_(mesh.faceIndices.data()), faceSize_(mesh.faceSizes.data()) {
+      : index_(mesh.faceIndices.data()), faceSize_(mesh.faceSizes.data()),
+        adjacency_(detail::polygonAdjacency(mesh, detail::AdjacencyRows::Corners)) {
     const size_t corners = mesh.faceIndices.size();
     faceStart_.resize(mesh.faceSizes.size());
     faceOf_.resize(corners);
@@ -111,16 +113,10 @@ class CornerTable {
       faceStart_[f] = c;
       for (uint32_t k = 0; k < mesh.faceSizes[f]; ++k) faceOf_[c++] = f;
     }
-    first_.assign(mesh.positions.size() + 1, 0);
-    for (uint32_t v : mesh.faceIndices) ++first_[v + 1];
-    for (size_t v = 0; v < mesh.positions.size(); ++v) first_[v + 1] += first_[v];
-    corner_.resize(corners);
-    std::vector<uint32_t> fill(first_.begin(), first_.end() - 1);
-    for (uint32_t k = 0; k < uint32_t(corners); ++k) corner_[fill[index_[k]]++] = k;
   }
 
-  const uint32_t* cornersBegin(uint32_t v) const { return corner_.data() + first_[v]; }
-  const uint32_t* cornersEnd(uint32_t v) const { return corner_.data() + first_[v + 1]; }
+  const uint32_t* cornersBegin(uint32_t v) const { return adjacency_.cornersBegin(v); }
+  const uint32_t* cornersEnd(uint32_t v) const { return adjacency_.cornersEnd(v); }
   uint32_t vertex(uint32_t c) const { return index_[c]; }
   uint32_t face(uint32_t c) const { return faceOf_[c]; }
   uint32_t next(uint32_t c) const {
@@ -140,7 +136,8 @@ class CornerTable {
  private:
   const uint32_t* index_;
   const uint32_t* faceSize_;
-  std::vector<uint32_t> faceStart_, faceOf_, first_, corner_;
+  detail::VertexAdjacency adjacency_;
+  std::vector<uint32_t> faceStart_, faceOf_;
 };
 
 uint64_t edgeKey(uint32_t a, uint32_t b) {

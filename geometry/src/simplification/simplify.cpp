@@ -29,9 +29,9 @@
 #include "geri/geometry/curvature.h"
 #include "geri/geometry/mesh_ops.h"
 
-#include "huge_page_allocator.h"
-#include "vec3d.h"
-#include "simplify_internal.h"
+#include "common/huge_page_allocator.h"
+#include "common/vec3d.h"
+#include "simplification/simplify_internal.h"
 
 #include "geri/core/error.h"
 
@@ -282,6 +282,9 @@ class Simplifier {
   detail::LargeVector<std::array<uint32_t, 3>> tris_;
   std::vector<bool> faceRemoved_;
   detail::LargeVector<int32_t> faceMaterials_;
+  // Not the shared mesh/vertex_adjacency.h: its compressed rows are built once for a fixed face
+  // list, while a collapse moves the removed vertex's corners to the kept one; these lists take
+  // that as one O(1) splice.
   detail::LargeVector<uint32_t> firstCorner_;  // per vertex: its first corner (3·face + k), or kNone
   detail::LargeVector<uint32_t> nextCorner_;   // per corner: the next corner of the same vertex, or kNone
   detail::LargeVector<uint32_t> valence_;      // per vertex: the number of faces in its list

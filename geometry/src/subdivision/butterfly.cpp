@@ -38,7 +38,7 @@
 // corners are active at level l (0-based) while their sharpness exceeds l, and for good at 10 and
 // above: a fractional sharpness rounds up to whole levels (the scheme has no semi-sharp blend).
 // UVs are interpolated linearly (midpoints) per face corner, so seams stay seams.
-#include "subdivide_internal.h"
+#include "subdivision/subdivide_internal.h"
 
 #include "geri/core/error.h"
 #include "geri/geometry/halfedge_mesh.h"

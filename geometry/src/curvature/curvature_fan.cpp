@@ -3,7 +3,7 @@
 // mixed Voronoi area as estimateCurvature().
 #include "geri/geometry/curvature.h"
 
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include <vector>
 

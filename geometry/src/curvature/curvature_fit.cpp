@@ -11,7 +11,7 @@
 // ones, an O(h) error, against O(h²) with them (Cazals & Pouget 2005, "Estimating differential
 // quantities using polynomial fitting of osculating jets": a degree-n fit has k-th derivatives
 // to O(h^(n−k+1))). One-ring estimators such as the cotangent Laplacian do not converge at all there.
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
