@@ -62,8 +62,8 @@ AffineField affineByConormal(const CurvatureMesh& mesh, const PrincipalField& pr
       const uint32_t ringSize = mesh.ringSize(v);
       scratch.edgeArea.assign(ringSize, 0.0);
       const auto ringBegin = scratch.neighbours.begin(), ringEnd = ringBegin + ringSize;
-      for (const uint32_t* i = mesh.cornersBegin(v); i != mesh.cornersEnd(v); ++i) {
-        const uint32_t c = *i, t = c / 3, j = c % 3;
+      for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
+        const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
         const double area = mesh.triangle(t).area;
         for (uint32_t other : {triangles[3 * t + (j + 1) % 3], triangles[3 * t + (j + 2) % 3]}) {
           const auto at = std::lower_bound(ringBegin, ringEnd, other);
@@ -127,8 +127,8 @@ AffineField affineByConormal(const CurvatureMesh& mesh, const PrincipalField& pr
       const Vec3d p1 = anyPerpendicular(n), p2 = cross(n, p1);
       double s[4] = {0, 0, 0, 0}, weights = 0;
       bool complete = true;
-      for (const uint32_t* i = mesh.cornersBegin(v); i != mesh.cornersEnd(v) && complete; ++i) {
-        const uint32_t corner = *i, t = corner / 3;
+      for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1] && complete; ++i) {
+        const uint32_t corner = mesh.corners[i], t = corner / 3;
         const TriangleGeometry geometry = mesh.triangle(t);
         if (geometry.degenerate()) continue;
         Vec3d u, fv;

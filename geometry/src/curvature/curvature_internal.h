@@ -7,7 +7,6 @@
 
 #include "common/huge_page_allocator.h"
 #include "common/vec3d.h"
-#include "mesh/vertex_adjacency.h"
 
 #include <algorithm>
 #include <cmath>
@@ -104,12 +103,20 @@ TriangleGeometry triangleGeometry(const Vec3d& p0, const Vec3d& p1, const Vec3d&
 // Adjacency and per-vertex geometry, in double precision, shared by every estimator. Per-triangle
 // quantities are recomputed where needed rather than stored: on large meshes, touching fresh
 // memory costs more than the arithmetic. Corner c is corner c % 3 of triangle c / 3. Vertex v's
-// corners and its one-ring neighbours (in increasing order) are those of `adjacency`.
+// corners are corners[cornerStart[v] .. cornerStart[v + 1]), its one-ring neighbours
+// ring[ringStart[v] .. ringStart[v + 1]), in increasing order.
+//
+// Its corner and ring rows are built here rather than by mesh/vertex_adjacency.h: here the ring
+// sizes come out of the same per-vertex pass as the boundary flags and dihedral sums, and
+// building the rows apart costs one more pass of sorting every ring. Measured with
+// bench_curvature --sizes 16000 (1 thread, interleaved, 3 pairs): 0.65-0.68 s per million
+// vertices for the one-ring set this way, 0.89-0.90 with the shared rows.
 struct CurvatureMesh {
   size_t vertexCount = 0, triangleCount = 0;
   const Vec3f* points = nullptr;
   const uint32_t* triangles = nullptr;
-  detail::VertexAdjacency adjacency;
+  detail::LargeVector<uint32_t> cornerStart, corners;
+  detail::LargeVector<uint32_t> ringStart, ring;
   detail::LargeVector<uint8_t> boundary;  // on an edge with only one triangle
   // Per vertex: mixed Voronoi area S, unit normal from the face normals with Max's weights
   // (Max 1999, "Weights for computing vertex normals from facet normals"), angle sum Σα and
@@ -126,11 +133,9 @@ struct CurvatureMesh {
     if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) return {};
     return triangleGeometry(position(idx[0]), position(idx[1]), position(idx[2]));
   }
-  const uint32_t* cornersBegin(uint32_t v) const { return adjacency.cornersBegin(v); }
-  const uint32_t* cornersEnd(uint32_t v) const { return adjacency.cornersEnd(v); }
-  const uint32_t* ringBegin(uint32_t v) const { return adjacency.neighboursBegin(v); }
-  const uint32_t* ringEnd(uint32_t v) const { return adjacency.neighboursEnd(v); }
-  uint32_t ringSize(uint32_t v) const { return adjacency.neighbourCount(v); }
+  const uint32_t* ringBegin(uint32_t v) const { return ring.data() + ringStart[v]; }
+  const uint32_t* ringEnd(uint32_t v) const { return ring.data() + ringStart[v + 1]; }
+  uint32_t ringSize(uint32_t v) const { return ringStart[v + 1] - ringStart[v]; }
 };
 
 // Builds the adjacency and geometry, the angle sums, integral absolute mean curvature and mean

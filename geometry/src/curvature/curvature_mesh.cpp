@@ -136,13 +136,12 @@ double angleBetweenUnit(const Vec3d& a, const Vec3d& b) {
 // neighbour: a neighbour appearing once is across a boundary edge, twice across a manifold edge.
 void edgeSides(const CurvatureMesh& mesh, uint32_t v, std::vector<std::pair<uint32_t, uint32_t>>& sides) {
   sides.clear();
-  const uint32_t* first = mesh.cornersBegin(v);
-  for (const uint32_t* i = first; i != mesh.cornersEnd(v); ++i) {
-    const uint32_t c = *i, t = c / 3, j = c % 3;
+  for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
+    const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
     const uint32_t next = mesh.triangles[3 * t + (j + 1) % 3], prev = mesh.triangles[3 * t + (j + 2) % 3];
     if (next == v || prev == v || next == prev) continue;
-    sides.emplace_back(next, uint32_t(i - first));
-    sides.emplace_back(prev, uint32_t(i - first));
+    sides.emplace_back(next, i - mesh.cornerStart[v]);
+    sides.emplace_back(prev, i - mesh.cornerStart[v]);
   }
   if (sides.size() > 32) {
     std::sort(sides.begin(), sides.end());
@@ -167,14 +166,29 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
   mesh.points = positions.data();
   mesh.triangles = triangles.data();
 
-  for (size_t i = 0; i < triangles.size(); ++i)
+  // Corners by vertex (counting sort, so each vertex's corners stay in triangle order); the
+  // counting pass checks the indices.
+  mesh.cornerStart.assign(vertexCount + 1, 0);
+  for (size_t i = 0; i < triangles.size(); ++i) {
     if (triangles[i] >= vertexCount)
       throw InputError({"", 0, 0, "triangle " + std::to_string(i / 3)},
                        "curvature: vertex index " + std::to_string(triangles[i]) + " is out of range (" +
                            std::to_string(vertexCount) + " vertices)");
-  mesh.adjacency = detail::triangleAdjacency(triangles.data(), triangleCount, vertexCount);
+    ++mesh.cornerStart[triangles[i] + 1];
+  }
+  // cornerStart[v + 1] becomes v's start and, as the fill cursor, ends where v + 1 starts.
+  uint32_t running = 0;
+  for (size_t v = 0; v < vertexCount; ++v) {
+    const uint32_t count = mesh.cornerStart[v + 1];
+    mesh.cornerStart[v + 1] = running;
+    running += count;
+  }
+  mesh.corners.resize(triangles.size());
+  for (size_t c = 0; c < triangles.size(); ++c) mesh.corners[mesh.cornerStart[triangles[c] + 1]++] = uint32_t(c);
 
-  // Boundary, area, normal and (if asked for) angle sum and dihedral sum.
+  // Pass 1: ring sizes, boundary, area, normal and (if asked for) angle sum and dihedral sum.
+  mesh.ringStart.resize(vertexCount + 1);
+  mesh.ringStart[0] = 0;
   mesh.boundary.resize(vertexCount);
   mesh.vertexAreas.resize(vertexCount);
   mesh.vertexNormals.resize(vertexCount);
@@ -195,8 +209,8 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
       double turnRe = 1, turnIm = 0;
       int turns = 0;
       faceNormals.clear();
-      for (const uint32_t* i = mesh.cornersBegin(v); i != mesh.cornersEnd(v); ++i) {
-        const uint32_t c = *i, t = c / 3, j = c % 3;
+      for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
+        const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
         const TriangleGeometry g = mesh.triangle(t);
         faceNormals.push_back(g.normal);
         if (g.degenerate()) continue;
@@ -216,11 +230,13 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
         }
       }
       edgeSides(mesh, v, sides);
+      uint32_t count = 0;
       bool boundary = false;
       double absMean = 0;
       for (size_t i = 0; i < sides.size();) {
         size_t j = i + 1;
         while (j < sides.size() && sides[j].first == sides[i].first) ++j;
+        ++count;
         if (j - i == 2 && integrals) {
           const Vec3d& n1 = faceNormals[sides[i].second];
           const Vec3d& n2 = faceNormals[sides[i + 1].second];
@@ -231,6 +247,7 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
         }
         i = j;
       }
+      mesh.ringStart[v + 1] = count;
       mesh.boundary[v] = boundary ? 1 : 0;
       mesh.vertexAreas[v] = area;
       mesh.vertexNormals[v] = normalizedOrZero(normal);
@@ -239,6 +256,19 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
         mesh.integralAbsMean[v] = absMean;
         mesh.meanCurvatureNormals[v] = laplacian;
       }
+    }
+  });
+  for (size_t v = 0; v < vertexCount; ++v) mesh.ringStart[v + 1] += mesh.ringStart[v];
+
+  // Pass 2: the rings themselves.
+  mesh.ring.resize(mesh.ringStart[vertexCount]);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<std::pair<uint32_t, uint32_t>> sides;
+    for (size_t vi = r.begin(); vi < r.end(); ++vi) {
+      edgeSides(mesh, uint32_t(vi), sides);
+      uint32_t* out = mesh.ring.data() + mesh.ringStart[vi];
+      for (size_t i = 0; i < sides.size(); ++i)
+        if (i == 0 || sides[i].first != sides[i - 1].first) *out++ = sides[i].first;
     }
   });
   return mesh;

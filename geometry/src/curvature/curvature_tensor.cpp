@@ -69,8 +69,8 @@ PrincipalField principalByTensor(const CurvatureMesh& mesh, bool withNormals) {
       // Rusinkiewicz 2004, §3.2: the faces' tensors in the vertex frame, weighted by the vertex's
       // share of each face's Voronoi area.
       double a = 0, b = 0, c = 0, weights = 0;
-      for (const uint32_t* i = mesh.cornersBegin(v); i != mesh.cornersEnd(v); ++i) {
-        const uint32_t corner = *i, t = corner / 3;
+      for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
+        const uint32_t corner = mesh.corners[i], t = corner / 3;
         const TriangleGeometry geometry = mesh.triangle(t);
         const double w = geometry.cornerArea[corner % 3];
         Vec3d u, fv;

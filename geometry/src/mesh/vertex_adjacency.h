@@ -1,9 +1,9 @@
 // How to walk a one-ring in the geometry stage: a vertex's corners and a vertex's neighbours,
 // in compressed rows (CSR), built once from a face list that does not change afterwards.
-// Curvature (all estimators), reconstruction (its umbrella relaxation) and subdivision's crease
-// checks walk one-rings through it. Simplification keeps per-vertex corner lists, spliced at
-// each collapse, since its topology changes as it goes; Butterfly and prepareMesh walk
-// HalfEdgeMesh, whose ordered rings the stencils need.
+// Reconstruction (its umbrella relaxation) and subdivision's crease checks walk one-rings
+// through it. Curvature builds the same rows fused with its per-vertex geometry pass, which is
+// faster (see CurvatureMesh); simplification keeps per-vertex corner lists, spliced at each
+// collapse, since its topology changes as it goes; Butterfly and prepareMesh walk HalfEdgeMesh.
 #pragma once
 
 #include "common/huge_page_allocator.h"
