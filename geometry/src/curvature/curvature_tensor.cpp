@@ -1,6 +1,6 @@
 // Principal curvatures from per-face shape operators averaged at the vertices:
 // Rusinkiewicz 2004, "Estimating curvatures and their derivatives on triangle meshes".
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -5,8 +5,8 @@
 
 #include "geri/geometry/curvature.h"
 
-#include "huge_page_allocator.h"
-#include "vec3d.h"
+#include "common/huge_page_allocator.h"
+#include "common/vec3d.h"
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +105,12 @@ TriangleGeometry triangleGeometry(const Vec3d& p0, const Vec3d& p1, const Vec3d&
 // memory costs more than the arithmetic. Corner c is corner c % 3 of triangle c / 3. Vertex v's
 // corners are corners[cornerStart[v] .. cornerStart[v + 1]), its one-ring neighbours
 // ring[ringStart[v] .. ringStart[v + 1]), in increasing order.
+//
+// Its corner and ring rows are built here rather than by mesh/vertex_adjacency.h: here the ring
+// sizes come out of the same per-vertex pass as the boundary flags and dihedral sums, and
+// building the rows apart costs one more pass of sorting every ring. Measured with
+// bench_curvature --sizes 16000 (1 thread, interleaved, 3 pairs): 0.65-0.68 s per million
+// vertices for the one-ring set this way, 0.89-0.90 with the shared rows.
 struct CurvatureMesh {
   size_t vertexCount = 0, triangleCount = 0;
   const Vec3f* points = nullptr;

@@ -1,5 +1,5 @@
 // The adjacency, per-corner geometry and small dense solvers the curvature estimators share.
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include "geri/core/error.h"
 

@@ -12,7 +12,7 @@
 // area of the triangles on edge ij (by the neighbour's Voronoi area for second-ring neighbours).
 // The affine shape operator S_a w = −D_w ξ is then fitted per face and averaged per vertex as the
 // Euclidean one is (Rusinkiewicz 2004), with ξ in place of n; it is not symmetric in general.
-#include "curvature_internal.h"
+#include "curvature/curvature_internal.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
