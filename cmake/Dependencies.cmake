@@ -8,7 +8,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-find_package(nanoflann 1.4 CONFIG REQUIRED)  # header-only k-d tree, included in geometry/src/point_kd_tree.cpp only
+find_package(nanoflann 1.4 CONFIG REQUIRED)  # header-only k-d tree, included in geometry/src/spatial/point_kd_tree.cpp only
 find_package(CLI11 CONFIG REQUIRED)
 if(GERI_BUILD_TESTS)
   find_package(doctest CONFIG REQUIRED)

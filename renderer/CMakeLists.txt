@@ -22,3 +22,9 @@ add_library(geri_renderer STATIC
 target_include_directories(geri_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(geri_renderer PUBLIC geri_scene PRIVATE embree TBB::tbb)
 geri_target_defaults(geri_renderer)
+
+# The renderer's private headers (the sample sequences of src/sampling.h) for bench_render,
+# whose bare Embree loop draws the same samples. Nothing else links it.
+add_library(geri_renderer_internal INTERFACE)
+target_include_directories(geri_renderer_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(geri_renderer_internal INTERFACE geri_renderer)

@@ -31,3 +31,9 @@ target_include_directories(geri_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geri_scene PUBLIC geri_geometry geri_animation
   PRIVATE geri_imageio nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::XXHASH)
 geri_target_defaults(geri_scene)
+
+# The module's private headers (the geometry cache, the pixel measure, the glTF importer) for the
+# tests and fuzz targets that drive those pieces directly. Nothing else links it.
+add_library(geri_scene_internal INTERFACE)
+target_include_directories(geri_scene_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(geri_scene_internal INTERFACE geri_scene)

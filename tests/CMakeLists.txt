@@ -35,8 +35,8 @@ add_executable(geri_tests
   test_compare.cpp
   compare/test_flip.cpp
 )
-target_link_libraries(geri_tests PRIVATE geri_renderer geri_imageio geri_compare geri_animation geri_geometry_internal doctest::doctest OpenImageIO::OpenImageIO)
-target_include_directories(geri_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/scene/src)
+target_link_libraries(geri_tests PRIVATE geri_renderer geri_imageio geri_compare geri_animation geri_geometry_internal geri_scene_internal geri_compare_internal doctest::doctest OpenImageIO::OpenImageIO)
+target_include_directories(geri_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 geri_target_defaults(geri_tests)

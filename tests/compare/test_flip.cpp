@@ -1,7 +1,7 @@
 // Tests of FLIP (Andersson et al., "FLIP: A Difference Evaluator for Alternating Images", HPG 2020) and HDR-FLIP (Andersson, Nilsson, Shirley, Akenine-Möller, "Visualizing Errors in Rendered High Dynamic Range Images", EG 2021 short papers).
 #include "geri/compare/flip.h"
 
-#include "../../compare/src/flip_internal.h"
+#include "flip_internal.h"
 
 #include <doctest/doctest.h>
 

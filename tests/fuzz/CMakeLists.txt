@@ -5,9 +5,10 @@
 set(GERI_FUZZ_TARGETS fuzz_scene fuzz_obj fuzz_ply fuzz_gltf fuzz_mesh_ops fuzz_geometry_cache)
 
 function(geri_fuzz_target_setup target)
-  # gltf_import.h is private to the scene module; fuzz_gltf calls the importer directly.
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/scene/src)
-  target_link_libraries(${target} PRIVATE geri_scene geri_geometry)
+  # fuzz_gltf and fuzz_geometry_cache call the scene module's private glTF importer and cache
+  # reader directly (geri_scene_internal).
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE geri_scene_internal geri_geometry)
   geri_target_defaults(${target})
 endfunction()
 
