@@ -10,6 +10,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(nanoflann 1.4 CONFIG REQUIRED)  # header-only k-d tree, included in geometry/src/spatial/point_kd_tree.cpp only
 find_package(CLI11 CONFIG REQUIRED)
+find_package(draco 1.5 CONFIG REQUIRED)          # target `draco::draco`: KHR_draco_mesh_compression
+find_package(meshoptimizer CONFIG REQUIRED)     # target `meshoptimizer::meshoptimizer`: EXT_meshopt_compression
 if(GERI_BUILD_TESTS)
   find_package(doctest CONFIG REQUIRED)
 endif()
