@@ -43,7 +43,7 @@ struct MeshInfoArguments {
 };
 
 int runInfo(const MeshInfoArguments& args) {
-  const PolygonMesh mesh = readMesh(args.input);
+  const PolygonMesh mesh = readMeshFile(args.input, false);
   size_t triangles = 0, quads = 0, polygons = 0;
   for (uint32_t n : mesh.faceSizes) (n == 3 ? triangles : n == 4 ? quads : polygons)++;
   Vec3f lo(INFINITY), hi(-INFINITY);
@@ -139,7 +139,7 @@ int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
     const PointCloud cloud = readPointCloud(args.input);
     mesh = runGeometryPipeline(cloud, {op}, args.input, &reports);
   } else {
-    const PolygonMesh input = readMesh(args.input);
+    const PolygonMesh input = readMeshFile(args.input, args.quiet);
     MeshValidation validation;
     mesh = prepareMesh(input, args.input, &validation);
     if (!args.quiet && validation.repaired())

@@ -12,6 +12,14 @@
 
 namespace geri::cli {
 
+PolygonMesh readMeshFile(const std::string& path, bool quiet) {
+  MeshReadWarnings warnings;
+  PolygonMesh mesh = readMesh(path, &warnings);
+  if (!quiet)
+    for (const std::string& w : warnings) std::fprintf(stderr, "geri: warning: %s\n", w.c_str());
+  return mesh;
+}
+
 namespace {
 
 struct MeshCompareArguments {
@@ -22,8 +30,8 @@ struct MeshCompareArguments {
 };
 
 int runCompare(const MeshCompareArguments& args) {
-  const PolygonMesh a = readMesh(args.first);
-  const PolygonMesh b = readMesh(args.second);
+  const PolygonMesh a = readMeshFile(args.first, false);
+  const PolygonMesh b = readMeshFile(args.second, false);
   SurfaceCompareOptions options;
   options.samplesPerSurface = args.samples;
   options.seed = args.seed;

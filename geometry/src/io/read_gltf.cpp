@@ -254,7 +254,7 @@ bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, i
 
 }  // namespace
 
-PolygonMesh readGltf(const std::string& path, bool binary) {
+PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& /*warnings*/) {
   const std::string problem = gltf::containerProblem(path, binary);
   if (!problem.empty()) fail(path, 0, "", problem);
   tinygltf::TinyGLTF loader;

@@ -154,20 +154,21 @@ void requireReadableFile(const std::string& path, const std::string& kind, const
 
 }  // namespace
 
-PolygonMesh readMesh(const std::string& path) {
+PolygonMesh readMesh(const std::string& path, MeshReadWarnings* warnings) {
   const std::string ext = lowercaseExtension(path);
-  PolygonMesh (*reader)(const std::string&) = nullptr;
+  PolygonMesh (*reader)(const std::string&, MeshReadWarnings&) = nullptr;
   if (ext == ".obj") reader = &meshio::readObj;
   else if (ext == ".ply") reader = &meshio::readPly;
   else if (ext == ".off") reader = &meshio::readOff;
-  else if (ext == ".gltf") reader = [](const std::string& p) { return meshio::readGltf(p, false); };
-  else if (ext == ".glb") reader = [](const std::string& p) { return meshio::readGltf(p, true); };
+  else if (ext == ".gltf") reader = [](const std::string& p, MeshReadWarnings& w) { return meshio::readGltf(p, false, w); };
+  else if (ext == ".glb") reader = [](const std::string& p, MeshReadWarnings& w) { return meshio::readGltf(p, true, w); };
   else
     meshio::fail(path, 0, "",
                  (ext.empty() ? std::string("mesh file has no extension") : "unsupported mesh file extension '" + ext + "'") +
                      "; expected one of .obj, .ply, .off, .gltf, .glb (case-insensitive)");
   requireReadableFile(path, "mesh", "OBJ, PLY, OFF or glTF");
-  PolygonMesh mesh = reader(path);
+  MeshReadWarnings dropped;
+  PolygonMesh mesh = reader(path, warnings ? *warnings : dropped);
   checkMeshIndices(mesh, path);
   // Nothing downstream can use a mesh without faces, and every format reads an empty or
   // all-comment file as one; said here, where the file is known.

@@ -232,7 +232,7 @@ PointCloud readObjPoints(const std::string& path) {
   return cloud;
 }
 
-PolygonMesh readObj(const std::string& path) {
+PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;

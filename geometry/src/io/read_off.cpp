@@ -75,7 +75,7 @@ std::string quoted(std::pair<const char*, const char*> token) {
 
 }  // namespace
 
-PolygonMesh readOff(const std::string& path) {
+PolygonMesh readOff(const std::string& path, MeshReadWarnings& /*warnings*/) {
   const FileBytes file(path);
   OffLines lines(file.view());
 

@@ -657,7 +657,7 @@ PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
 
 }  // namespace
 
-PolygonMesh readPly(const std::string& path) { return readPlyFile(path, true); }
+PolygonMesh readPly(const std::string& path, MeshReadWarnings& /*warnings*/) { return readPlyFile(path, true); }
 
 PointCloud readPlyPoints(const std::string& path) {
   PolygonMesh vertices = readPlyFile(path, false);

@@ -4,6 +4,7 @@
 
 #include "geri/core/error.h"
 #include "geri/geometry/mesh.h"
+#include "geri/geometry/mesh_io.h"
 #include "geri/geometry/point_cloud.h"
 
 #include <cstddef>
@@ -15,11 +16,12 @@
 namespace geri::meshio {
 
 // Each reader returns the mesh as the file describes it and throws InputError on malformed
-// input. None of them calls checkMeshIndices(): readMesh() does that once for all formats.
-PolygonMesh readObj(const std::string& path);
-PolygonMesh readPly(const std::string& path);
-PolygonMesh readOff(const std::string& path);
-PolygonMesh readGltf(const std::string& path, bool binary);
+// input, and adds to `warnings` what it read past in a valid file. None of them calls
+// checkMeshIndices(): readMesh() does that once for all formats.
+PolygonMesh readObj(const std::string& path, MeshReadWarnings& warnings);
+PolygonMesh readPly(const std::string& path, MeshReadWarnings& warnings);
+PolygonMesh readOff(const std::string& path, MeshReadWarnings& warnings);
+PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& warnings);
 // The vertices alone, for point clouds (readPointCloud): PLY's vertex element (a face element,
 // if any, skipped) and OBJ's 'v' and 'vn' lines (normals only when there is one per 'v').
 PointCloud readPlyPoints(const std::string& path);

@@ -136,7 +136,7 @@ class ObjectsReader {
     auto mesh = std::make_unique<PolygonMesh>();
     MeshValidation validation;
     try {
-      *mesh = prepareMesh(readMesh(path), path, &validation);
+      *mesh = prepareMesh(readMesh(path, &warnings), path, &validation);
     } catch (const InputError& e) {
       // The mesh file's own location is the useful one; say which object asked for it.
       throw InputError(e.where(), e.problem() + " (mesh of " + node.path() + " in " + file_.path + ")");
