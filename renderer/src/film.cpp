@@ -98,30 +98,6 @@ std::vector<AttributeSources> attributeSources(const Scene& scene, const Channel
   return out;
 }
 
-void PixelSamples::write(const ChannelLayout& layout, uint32_t sampleCount, float* out) const {
-  const float inv = 1.0f / float(sampleCount);
-  const float colourInv = nonFinite_ == 0 ? inv : nonFinite_ < sampleCount ? 1.0f / float(sampleCount - nonFinite_) : 0.0f;
-  out[0] = colour_.x * colourInv;
-  out[1] = colour_.y * colourInv;
-  out[2] = colour_.z * colourInv;
-  out[3] = coverage_ * inv;
-  if (layout.z >= 0) out[layout.z] = nearestDepth_;
-  if (layout.normal >= 0) {
-    out[layout.normal] = normalSum_.x * inv;
-    out[layout.normal + 1] = normalSum_.y * inv;
-    out[layout.normal + 2] = normalSum_.z * inv;
-  }
-  if (layout.albedo >= 0) {
-    out[layout.albedo] = albedoSum_.x * inv;
-    out[layout.albedo + 1] = albedoSum_.y * inv;
-    out[layout.albedo + 2] = albedoSum_.z * inv;
-  }
-  if (layout.objectId >= 0) out[layout.objectId] = objectId_;
-  for (const auto& channel : layout.attributes) {
-    for (int c = 0; c < channel.components; ++c) out[channel.offset + c] = attributeSums_[channel.offset - 4 + c] * inv;
-  }
-}
-
 }  // namespace detail
 
 }  // namespace geri

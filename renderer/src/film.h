@@ -48,6 +48,11 @@ std::vector<AttributeSources> attributeSources(const Scene& scene, const Channel
 // One pixel's camera samples, summed per channel, then averaged into the image.
 class PixelSamples {
  public:
+  // Only the layout's attribute channels are cleared: the film has one of these per pixel.
+  explicit PixelSamples(const ChannelLayout& layout) {
+    for (int c = 0; c < layout.count - 4; ++c) attributeSums_[c] = 0.0f;
+  }
+
   // A sample that saw the background, which covers nothing.
   void addBackground(const Vec3f& background) { colour_ += background; }
   // A sample that saw an area light: its radiance, covering the pixel; the other channels see
@@ -102,7 +107,32 @@ class PixelSamples {
   float nearestDepth_ = std::numeric_limits<float>::infinity();
   float objectId_ = 0.0f, objectIdDistance_ = std::numeric_limits<float>::infinity();
   size_t nonFinite_ = 0;
-  float attributeSums_[kMaxAovChannels] = {};  // the attribute AOVs' channels
+  float attributeSums_[kMaxAovChannels];  // the attribute AOVs' channels (the layout's first count − 4)
 };
+
+// Inline: once per pixel, and at one sample per pixel as costly as the sample's own bookkeeping.
+inline void PixelSamples::write(const ChannelLayout& layout, uint32_t sampleCount, float* out) const {
+  const float inv = 1.0f / float(sampleCount);
+  const float colourInv = nonFinite_ == 0 ? inv : nonFinite_ < sampleCount ? 1.0f / float(sampleCount - nonFinite_) : 0.0f;
+  out[0] = colour_.x * colourInv;
+  out[1] = colour_.y * colourInv;
+  out[2] = colour_.z * colourInv;
+  out[3] = coverage_ * inv;
+  if (layout.z >= 0) out[layout.z] = nearestDepth_;
+  if (layout.normal >= 0) {
+    out[layout.normal] = normalSum_.x * inv;
+    out[layout.normal + 1] = normalSum_.y * inv;
+    out[layout.normal + 2] = normalSum_.z * inv;
+  }
+  if (layout.albedo >= 0) {
+    out[layout.albedo] = albedoSum_.x * inv;
+    out[layout.albedo + 1] = albedoSum_.y * inv;
+    out[layout.albedo + 2] = albedoSum_.z * inv;
+  }
+  if (layout.objectId >= 0) out[layout.objectId] = objectId_;
+  for (const auto& channel : layout.attributes) {
+    for (int c = 0; c < channel.components; ++c) out[channel.offset + c] = attributeSums_[channel.offset - 4 + c] * inv;
+  }
+}
 
 }  // namespace geri::detail

@@ -40,10 +40,8 @@ SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Materia
   }
 }
 
-const Material& SurfaceMaterials::at(SurfaceHit& hit, Material& scratch) const {
-  const Material& material = materials_[size_t(hit.material)];
-  const VertexAttribute* shown = visualized_[size_t(hit.objectIndex)][size_t(hit.material)];
-  if (!shown && !material.textured()) return material;
+const Material& SurfaceMaterials::termsAt(SurfaceHit& hit, const Material& material, const VertexAttribute* shown,
+                                          Material& scratch) const {
   if (!shown) return texturedAt(hit, material, scratch);
   const Visualization& vis = material.visualize;
   const float value = interpolate(*shown, hit.triangle, hit.u, hit.v, 0);

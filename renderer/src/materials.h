@@ -23,9 +23,17 @@ class SurfaceMaterials {
 
   // The hit's shading terms: its material itself, or for a false-colour or textured one its
   // terms at the hit, written in `scratch`. A normal or bump texture bends hit.shadingNormal.
-  const Material& at(SurfaceHit& hit, Material& scratch) const;
+  const Material& at(SurfaceHit& hit, Material& scratch) const {
+    const Material& material = materials_[size_t(hit.material)];
+    const VertexAttribute* shown = visualized_[size_t(hit.objectIndex)][size_t(hit.material)];
+    if (!shown && !material.textured()) return material;  // inline: most hits take this path
+    return termsAt(hit, material, shown, scratch);
+  }
 
  private:
+  // at() for a textured or false-colour material (`shown`: the attribute it shows, or null).
+  const Material& termsAt(SurfaceHit& hit, const Material& material, const VertexAttribute* shown,
+                          Material& scratch) const;
   void uvFootprint(const SurfaceHit& hit, Vec2f& dx, Vec2f& dy) const;
   const Material& texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const;
   void bendNormal(SurfaceHit& hit, const Material& material, const Vec2f& dx, const Vec2f& dy) const;

@@ -4,10 +4,16 @@
 
 namespace geri::detail {
 
-SurfaceHit surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec3f direction,
-                     float time) {
+void surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec3f direction, float time,
+               SurfaceHit& hit) {
   const GeometryRecord& record = embree.geometry(rh.hit);
-  SurfaceHit hit;
+  // The fields not every kind of surface sets, as a fresh SurfaceHit has them.
+  hit.triangle = nullptr;
+  hit.u = hit.v = 0;
+  hit.hasUv = false;
+  hit.uv = Vec2f{0, 0};
+  hit.dpdu = hit.dpdv = Vec3f{0, 0, 0};
+  hit.worldFromObject.reset();
   const Vec3f worldDirection = direction;
   // A moving object's hit is found in its own space and carried out to the world.
   if (record.instanced()) {
@@ -93,7 +99,6 @@ SurfaceHit surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origi
   hit.frontFace = dot(hit.geometricNormal, worldDirection) <= 0;
   if (!hit.frontFace) hit.geometricNormal = -hit.geometricNormal;
   if (dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
-  return hit;
 }
 
 }  // namespace geri::detail

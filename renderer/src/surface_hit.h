@@ -58,7 +58,9 @@ inline RTCRayHit makeRay(const Vec3f& origin, const Vec3f& direction, float tfar
 }
 
 // The surface that `rh` (traced from `origin` along `direction` at `time`) hit, in world space:
-// position, normals facing the ray, material, texture coordinates and their derivatives.
-SurfaceHit surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec3f direction, float time);
+// position, normals facing the ray, material, texture coordinates and their derivatives; every
+// field of `hit` is set. Filled in place: a hit is some hundred bytes, built once per ray.
+void surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec3f direction, float time,
+               SurfaceHit& hit);
 
 }  // namespace geri::detail

@@ -40,8 +40,9 @@ TileRenderer::TileRenderer(const Scene& scene, const FrameState& state, int fram
 void TileRenderer::renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFinite, std::mutex& nonFiniteMutex) const {
   size_t shadowRays = 0;
   NonFinite tile;
+  VisibleSurface visible;  // once per tile: it holds a Material, whose construction is not free
   for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) tile.add(x, y, renderPixel(x, y, shadowRays));
+    for (int x = x0; x < x1; ++x) tile.add(x, y, renderPixel(x, y, shadowRays, visible));
   shadowRays_ += shadowRays;  // once per tile: a shared counter per ray would cost more than the ray
   if (tile.samples) {
     std::lock_guard<std::mutex> lock(nonFiniteMutex);
@@ -49,11 +50,10 @@ void TileRenderer::renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFini
   }
 }
 
-size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays) const {
+size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurface& visible) const {
   const RenderSettings& rs = scene_.render;
   const uint32_t pattern = pixelPatternKey(seed_, uint32_t(x), uint32_t(y));
-  PixelSamples samples;
-  VisibleSurface visible;
+  PixelSamples samples(layout_);
   TraceContext context;
   rtcInitIntersectContext(&context.rtc);
 

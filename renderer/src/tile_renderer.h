@@ -48,7 +48,8 @@ class TileRenderer {
 
  private:
   // Renders pixel (x, y) into the image; returns how many of its samples were not finite.
-  size_t renderPixel(int x, int y, size_t& shadowRays) const;
+  // `visible`: the tile's scratch for the surface a sample sees.
+  size_t renderPixel(int x, int y, size_t& shadowRays, VisibleSurface& visible) const;
 
   const Scene& scene_;
   const ChannelLayout& layout_;

@@ -26,22 +26,6 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const FrameState& state
   for (const Material& m : state.materials) models_.push_back(&shadingModelFor(m));
 }
 
-RaySees WhittedIntegrator::cameraRay(const Vec3f& origin, const Vec3f& direction, uint32_t sampleKey,
-                                     TraceContext& context, size_t& shadowRays, Vec3f& radiance,
-                                     VisibleSurface& visible) const {
-  RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity(), context.time);
-  rtcIntersect1(embree_.handle(), &context.rtc, &rh);
-  if (seesAreaLight(origin, direction, rh, radiance)) return RaySees::AreaLight;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-    radiance = scene_.background;
-    return RaySees::Background;
-  }
-  visible.hit = surfaceAt(embree_, rh, origin, direction, context.time);
-  visible.terms = &materials_.at(visible.hit, visible.scratch);
-  radiance = shadeSurface(visible.hit, *visible.terms, direction, 0, sampleKey, context, shadowRays);
-  return RaySees::Surface;
-}
-
 // Radiance towards the ray that arrived along `direction` at `hit`: the shading model's local
 // illumination, and at depth < max_depth the reflected, refracted and passed-through rays (Whitted 1980).
 // `sampleKey` identifies the camera sample and the ray's place in its tree, for the light samples.
@@ -76,7 +60,8 @@ Vec3f WhittedIntegrator::shadeSurface(const SurfaceHit& hit, const Material& mat
     rtcIntersect1(embree_.handle(), &context.rtc, &rh);
     if (Vec3f emitted; seesAreaLight(origin, d, rh, emitted)) return emitted;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return scene_.background;
-    SurfaceHit next = surfaceAt(embree_, rh, origin, d, context.time);
+    SurfaceHit next;
+    surfaceAt(embree_, rh, origin, d, context.time, next);
     const uint32_t key = uint32_t(mixBits((uint64_t(sampleKey) << 2) | branch));
     return shadeSurface(next, materials_.at(next, scratch), d, depth + 1, key, context, shadowRays);
   };
@@ -89,13 +74,6 @@ Vec3f WhittedIntegrator::shadeSurface(const SurfaceHit& hit, const Material& mat
   if (opacity < 1.0f)
     radiance += (1.0f - opacity) * trace(offsetRayOrigin(hit.position, -hit.geometricNormal), direction, 3);
   return radiance;
-}
-
-bool WhittedIntegrator::seesAreaLight(const Vec3f& origin, const Vec3f& direction, const RTCRayHit& rh,
-                                      Vec3f& emitted) const {
-  if (!lights_.anyArea()) return false;
-  const float nearest = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
-  return lights_.seenAlong(origin, direction, nearest, emitted);
 }
 
 }  // namespace geri::detail

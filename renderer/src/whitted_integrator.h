@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace geri::detail {
@@ -22,7 +23,7 @@ namespace geri::detail {
 enum class RaySees { Background, AreaLight, Surface };
 
 // The first surface a camera ray sees, for the film's AOVs: the hit as shaded and its terms.
-// Reused across a pixel's samples.
+// Reused across a tile's samples: every field read is set per hit.
 struct VisibleSurface {
   SurfaceHit hit;                      // shading normal bent by normal and bump maps
   const Material* terms = nullptr;     // the shading terms at the hit (may point to `scratch`)
@@ -37,15 +38,33 @@ class WhittedIntegrator {
   // Traces the camera ray from `origin` along the unit `direction` and sets `radiance` to what
   // comes back along it; fills `visible` where it sees a surface. `sampleKey` identifies the
   // camera sample (for the light samples); `shadowRays` counts the shadow rays traced.
+  // Inline: it runs once per camera sample, and the film's accumulation follows it.
   RaySees cameraRay(const Vec3f& origin, const Vec3f& direction, uint32_t sampleKey, TraceContext& context,
-                    size_t& shadowRays, Vec3f& radiance, VisibleSurface& visible) const;
+                    size_t& shadowRays, Vec3f& radiance, VisibleSurface& visible) const {
+    RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity(), context.time);
+    rtcIntersect1(embree_.handle(), &context.rtc, &rh);
+    if (seesAreaLight(origin, direction, rh, radiance)) return RaySees::AreaLight;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      radiance = scene_.background;
+      return RaySees::Background;
+    }
+    surfaceAt(embree_, rh, origin, direction, context.time, visible.hit);
+    visible.terms = &materials_.at(visible.hit, visible.scratch);
+    radiance = shadeSurface(visible.hit, *visible.terms, direction, 0, sampleKey, context, shadowRays);
+    return RaySees::Surface;
+  }
 
  private:
   Vec3f shadeSurface(const SurfaceHit& hit, const Material& material, const Vec3f& direction, int depth,
                      uint32_t sampleKey, TraceContext& context, size_t& shadowRays) const;
   // Whether the ray (traced into `rh`) sees an area light before the surface it hit, and that
   // light's radiance L_e in `emitted`.
-  bool seesAreaLight(const Vec3f& origin, const Vec3f& direction, const RTCRayHit& rh, Vec3f& emitted) const;
+  bool seesAreaLight(const Vec3f& origin, const Vec3f& direction, const RTCRayHit& rh, Vec3f& emitted) const {
+    if (!lights_.anyArea()) return false;
+    const float nearest =
+        rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
+    return lights_.seenAlong(origin, direction, nearest, emitted);
+  }
 
   const Scene& scene_;
   const EmbreeScene& embree_;
