@@ -37,7 +37,6 @@ geri_cli_bad(bad-indices ${BAD}/bad-indices.json "out-of-range.off:8: face 1: ve
 geri_cli_bad(zero-width ${BAD}/zero-width.json "render.width: value 0 is out of range")
 geri_cli_bad(bad-texture ${BAD}/bad-texture.json "not-an-image.png.*cannot read texture image")
 geri_cli_bad(bad-displacement ${BAD}/bad-displacement.json "bad-displacement.json:5:[0-9]+: objects\\[0\\].geometry\\[0\\].texture: cannot read displacement texture")
-geri_cli_bad(bad-resolution ${CMAKE_SOURCE_DIR}/scenes/spheres.json "--resolution: .0x10. is out of range" --resolution 0x10)
 
 # geri diff: exit 0 within the threshold, 1 beyond, 2 on an error.
 set(REF ${CMAKE_SOURCE_DIR}/tests/references)
@@ -116,13 +115,16 @@ geri_cli_mesh_bad(reconstruct-scheme "--scheme: unknown scheme \"butterfly\"; ex
                   reconstruct ${CLOUDS}/bunny-cloud.ply ${CLI_OUT}/never.ply --scheme butterfly)
 
 # Animation sequences: bit-identical frames however the range is split, and --resume.
+add_test(NAME cli.command-line COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/command_line.sh $<TARGET_FILE:geri>
+  ${CMAKE_SOURCE_DIR}/tests/farm/scene.json ${CLI_OUT}/command-line)
+set_tests_properties(cli.command-line PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "command line: all checks passed")
 add_test(NAME cli.sequence COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sequence.sh $<TARGET_FILE:geri>
                                    ${CMAKE_SOURCE_DIR}/scenes/turntable.json ${CLI_OUT}/sequence)
 set_tests_properties(cli.sequence PROPERTIES LABELS cli)
 geri_cli_bad(frames-without-pattern ${CMAKE_SOURCE_DIR}/scenes/turntable.json
   "bad-frames-without-pattern.exr\" has no frame-number pattern, but 3 frames are to be rendered; put #### \\(or %04d\\) in the file name"
   --frames 1-3)
-geri_cli_bad(bad-frame-range ${CMAKE_SOURCE_DIR}/scenes/turntable.json "--frames: .9-3. ends before it starts" --frames 9-3)
+# Bad option values (--frames 9-3, --resolution 0x10) are usage errors, exit 2: cli/command_line.sh.
 
 # Interrupted sequences and sample values that would not be finite.
 add_test(NAME cli.interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:geri>

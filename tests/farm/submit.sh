@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # geri farm submit and status without a cluster: a stand-in sbatch on PATH records what it is
-# asked to submit. Checks the batch script (its chunk arithmetic run by bash for every task, the
-# short last chunk, --frame-step), that only incomplete chunks are submitted, that a complete
+# asked to submit. Checks the batch script (each task's frames run by bash for every task, the
+# short last chunk, --frame-step, frame lists), that only incomplete chunks are submitted, that a complete
 # sequence submits nothing, the messages for a missing or failing sbatch and for bad input (and
 # that nothing is then written), status's counts of complete, in-flight and missing frames, and
 # geri render's geometry cache: where it is taken from, and four processes racing to write it.
@@ -44,15 +44,21 @@ done
 # The script's own arithmetic, as each array task would run it (geri replaced by echo).
 frames_of_task() {
   echo "$1" | sed "s|^exec .*geri' render|exec echo render|; s|^exec [^ ]*geri render|exec echo render|" >"$dir/task.sh"
-  SLURM_ARRAY_TASK_ID=$2 SLURM_CPUS_PER_TASK=${3:-} bash "$dir/task.sh" | grep -o -- '--frames [0-9-]* --frame-step [0-9]*\( --resume --threads [0-9]*\)\?'
+  SLURM_ARRAY_TASK_ID=$2 SLURM_CPUS_PER_TASK=${3:-} bash "$dir/task.sh" | grep -o -- '--frames [0-9x,-]* --frame-step [0-9]*\( --resume --threads [0-9]*\)\?'
 }
 [ "$(frames_of_task "$script" 0 3)" = "--frames 0-3 --frame-step 1 --resume --threads 3" ] || fail "task 0: $(frames_of_task "$script" 0 3)"
-[ "$(frames_of_task "$script" 2)" = "--frames 8-9 --frame-step 1" ] || fail "task 2 (the short last chunk): $(frames_of_task "$script" 2)"
+[ "$(frames_of_task "$script" 2)" = "--frames 8,9 --frame-step 1" ] || fail "task 2 (the short last chunk): $(frames_of_task "$script" 2)"
 SLURM_ARRAY_TASK_ID=3 bash "$dir/task.sh" >/dev/null 2>&1 && fail "task 3 does not exist, but ran"
 stepped=$(submit --frames 10-30 --frame-step 5 --chunk 2 --dry-run 2>/dev/null)
 echo "$stepped" | grep -q "#SBATCH --array=0-2" || fail "frames 10-30 by 5 in chunks of 2 are 3 tasks"
-[ "$(frames_of_task "$stepped" 1)" = "--frames 20-25 --frame-step 5" ] || fail "stepped task 1: $(frames_of_task "$stepped" 1)"
-[ "$(frames_of_task "$stepped" 2)" = "--frames 30-30 --frame-step 5" ] || fail "stepped task 2: $(frames_of_task "$stepped" 2)"
+[ "$(frames_of_task "$stepped" 1)" = "--frames 20,25 --frame-step 1" ] || fail "stepped task 1: $(frames_of_task "$stepped" 1)"
+[ "$(frames_of_task "$stepped" 2)" = "--frames 30 --frame-step 1" ] || fail "stepped task 2: $(frames_of_task "$stepped" 2)"
+# A frame list in chunks of 3: 1 4 7 | 10 15 20 | 21 22, each task's frames as the shortest list.
+listed=$(submit --frames 1-10x3,15,20-22 --chunk 3 --dry-run 2>/dev/null)
+echo "$listed" | grep -q "#SBATCH --array=0-2" || fail "8 listed frames in chunks of 3 are 3 tasks"
+[ "$(frames_of_task "$listed" 0)" = "--frames 1-7x3 --frame-step 1" ] || fail "listed task 0: $(frames_of_task "$listed" 0)"
+[ "$(frames_of_task "$listed" 1)" = "--frames 10-20x5 --frame-step 1" ] || fail "listed task 1: $(frames_of_task "$listed" 1)"
+[ "$(frames_of_task "$listed" 2)" = "--frames 21,22 --frame-step 1" ] || fail "listed task 2: $(frames_of_task "$listed" 2)"
 
 # 2. Submitting: the script beside the output, the cache filled, the job id on stdout.
 job=$(submit --frames 0-9 --chunk 4 2>"$dir/err")
@@ -139,7 +145,7 @@ expect_error() {  # CODE PATTERN ARGS...
 }
 expect_error 1 "\"$dir/one.exr\" has no frame-number pattern, but 8 frames are to be rendered" "$scene" -o "$dir/one.exr"
 [ ! -e "$dir/.geri-farm" ] || fail "a refused submission wrote its script"
-expect_error 1 "--frames: .7-3. ends before it starts" "$scene" -o "$out/f.####.exr" --frames 7-3
+expect_error 2 "--frames: .7-3.: item .7-3. ends before it starts" "$scene" -o "$out/f.####.exr" --frames 7-3
 expect_error 2 "--chunk: Value 0 not in range" "$scene" --chunk 0
 expect_error 1 "nothing.json: file does not exist" "$dir/nothing.json"
 expect_error 1 "--geri: \"$dir/nothing\" is not an executable file" "$scene" -o "$out/f.####.exr" --geri "$dir/nothing"

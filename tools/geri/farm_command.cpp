@@ -2,6 +2,7 @@
 // Each array task runs `geri render --frames A-B --resume`, so the only contract with the
 // scheduler is a chunk index; docs/farm.md shows the same contract under other schedulers.
 #include "commands.h"
+#include "frame_list.h"
 #include "render_options.h"
 #include "subprocess.h"
 
@@ -106,13 +107,11 @@ struct Chunking {
 std::string batchScript(const FarmArguments& a, const RenderSettings& render, const Chunking& chunks,
                         const std::string& geri, const std::string& cache, const fs::path& folder,
                         const std::string& jobName) {
-  const FrameRange& range = render.frames;
   const std::string allTasks = chunks.count() == 1 ? "0" : "0-" + std::to_string(chunks.count() - 1);
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by `geri farm submit` for " << absolutePath(a.render.scene) << ":\n"
-    << "# frames " << chunks.frames.front() << "-" << chunks.frames.back()
-    << (range.step > 1 ? " every " + std::to_string(range.step) + " frames" : "") << " to " << render.output
+    << "# frames " << formatFrameList(chunks.frames) << " to " << render.output
     << ",\n# " << chunks.chunk << " frames per array task (" << chunks.count() << " tasks). `geri farm submit` submits\n"
     << "# only the tasks whose frames are not all rendered; by hand: sbatch --array=" << allTasks << " THIS_FILE\n"
     << "#SBATCH --job-name=" << jobName << "\n"
@@ -124,20 +123,21 @@ std::string batchScript(const FarmArguments& a, const RenderSettings& render, co
   if (!a.time.empty()) s << "#SBATCH --time=" << a.time << "\n";
   if (!a.memory.empty()) s << "#SBATCH --mem=" << a.memory << "\n";
   s << "set -euo pipefail\n"
-    << "first=" << chunks.frames.front() << " last=" << chunks.frames.back() << " step=" << range.step
-    << " chunk=" << chunks.chunk << " tasks=" << chunks.count() << "\n"
+    << "# Array task c renders chunks[c], a frame list (--frame-step 1: a FIRST-LAST item is every frame).\n"
+    << "chunks=(";
+  for (size_t c = 0; c < chunks.count(); ++c) s << (c ? " " : "") << formatFrameList(chunks.framesOf(c));
+  s << ")\n"
+    << "tasks=${#chunks[@]}\n"
     << "task=${SLURM_ARRAY_TASK_ID:?run this as a Slurm job array: sbatch --array=" << allTasks << " $0}\n"
     << "if [ \"$task\" -ge \"$tasks\" ]; then echo \"geri farm: array task $task is past the last chunk ($((tasks - 1)))\" >&2; exit 2; fi\n"
-    << "a=$((first + task * chunk * step))\n"
-    << "b=$((a + (chunk - 1) * step))\n"
-    << "if [ \"$b\" -gt \"$last\" ]; then b=$last; fi\n"
+    << "frames=${chunks[$task]}\n"
     << "# As many threads as Slurm gave CPUs; without --cpus-per-task geri takes the CPUs it may run on.\n"
     << "# (${threads[@]+...}: an empty array under set -u is an error in bash before 4.4.)\n"
     << "threads=()\n"
     << "if [ -n \"${SLURM_CPUS_PER_TASK:-}\" ]; then threads=(--threads \"$SLURM_CPUS_PER_TASK\"); fi\n"
-    << "echo \"geri farm: array task $task of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname): frames $a-$b\"\n"
+    << "echo \"geri farm: array task $task of job ${SLURM_ARRAY_JOB_ID:-?} on $(hostname): frames $frames\"\n"
     << "exec " << shellQuoted(geri) << " render " << shellQuoted(absolutePath(a.render.scene))
-    << " --frames \"$a-$b\" --frame-step \"$step\" --resume ${threads[@]+\"${threads[@]}\"} \\\n    -o " << shellQuoted(render.output)
+    << " --frames \"$frames\" --frame-step 1 --resume ${threads[@]+\"${threads[@]}\"} \\\n    -o " << shellQuoted(render.output)
     << " --geometry-cache " << shellQuoted(cache);
   for (const std::string& option : passedRenderOptions(a.render, render)) s << " " << shellQuoted(option);
   s << "\n";
@@ -352,7 +352,8 @@ std::function<int()> addFarmCommand(CLI::App& app) {
   statusCmd->add_option("scene", status->render.scene, "Scene file (JSON, see docs/scene-format.md)")->required();
   statusCmd->add_option("-o,--output", status->render.output, "Output pattern (default: the scene's render.output)");
   statusCmd->add_option("--preview", status->render.preview, "Preview pattern, if the frames have previews");
-  statusCmd->add_option("--frames", status->render.frames, "The frames FIRST-LAST (default: the scene's render.frames)");
+  statusCmd->add_option("--frames", status->render.frames, "The frames, a frame list such as 1-10x2,15 (default: the scene's render.frames)")
+      ->check(frameListCheck());
   statusCmd->add_option("--frame-step", status->render.frameStep, "Every Nth frame of the range")->check(CLI::Range(1, 9999999));
   statusCmd->add_flag("--json", status->json, "Print as JSON");
 

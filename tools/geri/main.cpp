@@ -1,5 +1,6 @@
 // geri: render scene files to EXR images.
 #include "commands.h"
+#include "version.h"
 
 #include <cstdio>
 #include <exception>
@@ -7,7 +8,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"geri: an offline ray tracer with a built-in geometry stage"};
-  app.set_version_flag("--version", std::string("geri ") + GERI_VERSION);
+  app.set_version_flag("--version", &geri::cli::versionText, "Print geri's version and its libraries' and exit");
   app.require_subcommand(1);
   auto runRender = geri::cli::addRenderCommand(app);
   auto runDiff = geri::cli::addDiffCommand(app);

@@ -132,7 +132,15 @@ std::string opAsJson(const MeshOpArguments& args, const GeometryOpSpec& spec) {
 }
 
 int runOp(const MeshOpArguments& args, const GeometryOpSpec& spec) {
-  const GeometryOp op = parseGeometryOpOptions(opAsJson(args, spec), "geri mesh " + spec.op);
+  GeometryOp op;
+  try {
+    op = parseGeometryOpOptions(opAsJson(args, spec), "geri mesh " + spec.op);
+  } catch (const InputError& e) {
+    // The options come from the command line alone: a bad value is a usage error (exit 2), as
+    // CLI11 reports its own.
+    std::fprintf(stderr, "%s\nRun with --help for more information.\n", e.what());
+    return 2;
+  }
   std::vector<StageReport> reports;
   PolygonMesh mesh;
   if (std::holds_alternative<ReconstructOp>(op)) {

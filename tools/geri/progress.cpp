@@ -19,6 +19,14 @@ std::string formatDuration(double seconds) {
   return buffer;
 }
 
+double etaSeconds(double elapsed, double fraction) {
+  if (fraction >= 1.0) return 0.0;
+  // The first tiles finish at the rate of start-up and cache warming, not of the render: an
+  // extrapolation from them is off by orders of magnitude (a 2 s render opened with "ETA 24:14").
+  if (elapsed < 2.0 || fraction < 0.05) return NAN;
+  return elapsed * (1.0 - fraction) / fraction;
+}
+
 ProgressReporter::ProgressReporter(std::string label, Style style)
     : label_(std::move(label)), style_(style), start_(std::chrono::steady_clock::now()), lastPrint_(start_) {}
 
@@ -32,7 +40,7 @@ void ProgressReporter::update(size_t done, size_t total) {
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double fraction = double(done) / double(total);
-  const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : NAN;
+  const double eta = etaSeconds(elapsed, fraction);
   const int percent = int(fraction * 100.0);
   if (style_ == Style::Bar) {
     // Redraw at most ten times a second, and always at the end.

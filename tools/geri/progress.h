@@ -26,6 +26,10 @@ class ProgressReporter {
   bool barShown_ = false;
 };
 
+// The estimated time left after `elapsed` seconds for `fraction` done, or NaN (shown "--:--")
+// while there is no basis for one: under 2 s or under 5 % done.
+double etaSeconds(double elapsed, double fraction);
+
 std::string formatDuration(double seconds);
 
 }  // namespace geri::cli

@@ -1,5 +1,7 @@
 #include "render_options.h"
 
+#include "frame_list.h"
+
 #include "geri/core/error.h"
 #include "geri/scene/frame.h"
 
@@ -11,15 +13,53 @@
 
 namespace geri::cli {
 
+namespace {
+
+// WIDTHxHEIGHT into width and height: "" when it is one, else what is wrong with it.
+std::string resolutionOf(const std::string& text, int& width, int& height) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")))
+    return "\"" + text + "\" is not WIDTHxHEIGHT (e.g. 1920x1080)";
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 1 || h < 1 || w > 32768 || h > 32768 || int64_t(w) * h > (int64_t(1) << 28))
+    return "\"" + text + "\" is out of range; expected 1 to 32768 per side, at most 2^28 pixels";
+  width = w;
+  height = h;
+  return "";
+}
+
+}  // namespace
+
+CLI::Validator frameListCheck() {
+  return CLI::Validator(
+      [](std::string& text) {
+        try {
+          parseFrameList(text);
+          return std::string();
+        } catch (const FrameListError& e) {
+          return std::string(e.what());
+        }
+      },
+      "FRAMES");
+}
+
 void addSceneOverrideOptions(CLI::App& cmd, RenderArguments& args) {
   cmd.add_option("-o,--output", args.output, "Output EXR (default: the scene's render.output)");
   cmd.add_option("--preview", args.preview, "Also write a tone-mapped sRGB preview (e.g. out.png)");
   cmd.add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20));
-  cmd.add_option("--resolution", args.resolution, "Image size as WIDTHxHEIGHT");
+  cmd.add_option("--resolution", args.resolution, "Image size as WIDTHxHEIGHT")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            int width, height;
+            return resolutionOf(text, width, height);
+          },
+          "WIDTHxHEIGHT"));
   cmd.add_option("--seed", args.seed, "Sampling seed");
   cmd.add_option("--pixel-type", args.pixelType, "EXR pixel type for colour channels")
       ->check(CLI::IsMember({"half", "float"}));
-  cmd.add_option("--frames", args.frames, "Render the frames FIRST-LAST (inclusive)");
+  cmd.add_option("--frames", args.frames,
+                 "The frames to render: a frame list such as 1-10x2,15,20-22 (N, FIRST-LAST or FIRST-LASTxSTEP)")
+      ->check(frameListCheck());
   cmd.add_option("--frame-step", args.frameStep, "Render every Nth frame of the range")->check(CLI::Range(1, 9999999));
   cmd.add_flag("--strict", args.strict, "Fail on NaN or infinite sample values instead of leaving them out");
   cmd.add_option("--geometry-cache", args.geometryCache,
@@ -32,29 +72,28 @@ void applyOverrides(const RenderArguments& args, RenderSettings& r) {
   if (args.spp) r.spp = *args.spp;
   if (args.seed) r.seed = *args.seed;
   if (!args.resolution.empty()) {
-    std::smatch m;
-    if (!std::regex_match(args.resolution, m, std::regex("([0-9]{1,5})x([0-9]{1,5})")))
-      throw InputError({"--resolution", 0, 0, ""}, "\"" + args.resolution + "\" is not WIDTHxHEIGHT (e.g. 1920x1080)");
-    const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-    if (w < 1 || h < 1 || w > 32768 || h > 32768 || int64_t(w) * h > (int64_t(1) << 28))
-      throw InputError({"--resolution", 0, 0, ""}, "\"" + args.resolution +
-                                                        "\" is out of range; expected 1 to 32768 per side, at most 2^28 pixels");
-    r.width = w;
-    r.height = h;
+    const std::string problem = resolutionOf(args.resolution, r.width, r.height);
+    if (!problem.empty()) throw InputError({"--resolution", 0, 0, ""}, problem);
   }
   if (args.pixelType == "half") r.pixelType = ExrPixelType::Half;
   if (args.pixelType == "float") r.pixelType = ExrPixelType::Float;
-  if (args.frame) r.frames.start = r.frames.end = *args.frame;
+  if (args.frame) r.frames.start = r.frames.end = *args.frame, r.frames.list.clear();
   if (!args.frames.empty()) {
+    // A range FIRST-LAST stays a range (the scene's own form, stepped by --frame-step); any other
+    // list becomes the explicit frames.
     std::smatch m;
-    if (!std::regex_match(args.frames, m, std::regex("([0-9]{1,7})(?:-([0-9]{1,7}))?")))
-      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" is not a frame range FIRST-LAST (e.g. 10-20) or a frame");
-    r.frames.start = std::stoi(m[1]);
-    r.frames.end = m[2].matched ? std::stoi(m[2]) : r.frames.start;
-    if (r.frames.end < r.frames.start)
-      throw InputError({"--frames", 0, 0, ""}, "\"" + args.frames + "\" ends before it starts; expected FIRST ≤ LAST");
+    if (std::regex_match(args.frames, m, std::regex("([0-9]{1,7})(?:-([0-9]{1,7}))?"))) {
+      r.frames.start = std::stoi(m[1]);
+      r.frames.end = m[2].matched ? std::stoi(m[2]) : r.frames.start;
+      r.frames.list.clear();
+    } else {
+      r.frames.list = parseFrameList(args.frames, args.frameStep.value_or(1));
+      r.frames.start = r.frames.list.front();
+      r.frames.end = r.frames.list.back();
+      r.frames.step = 1;
+    }
   }
-  if (args.frameStep) r.frames.step = *args.frameStep;
+  if (args.frameStep && r.frames.list.empty()) r.frames.step = *args.frameStep;
 }
 
 void checkFramePatterns(const RenderSettings& r, const std::string& sceneFile) {
@@ -89,6 +128,7 @@ std::string geometryCacheFolder(const RenderArguments& args, const std::string& 
 }
 
 std::vector<int> framesOf(const FrameRange& range) {
+  if (!range.list.empty()) return range.list;
   std::vector<int> frames;
   for (int k = range.start; k <= range.end; k += range.step) frames.push_back(k);
   return frames;

@@ -28,6 +28,9 @@ struct RenderArguments {
   bool quiet = false;
 };
 
+// Checks a --frames value at parse time (a usage error, exit 2): a frame list (frame_list.h).
+CLI::Validator frameListCheck();
+
 // Adds the options that say what to render and where (-o, --preview, --spp, --resolution,
 // --seed, --pixel-type, --frames, --frame-step, --strict, --geometry-cache) to `cmd`.
 void addSceneOverrideOptions(CLI::App& cmd, RenderArguments& args);
@@ -45,7 +48,7 @@ void printLoadReport(const Scene& scene, bool quiet);
 // The geometry cache folder: --geometry-cache, else $GERI_GEOMETRY_CACHE, else `fallback`.
 std::string geometryCacheFolder(const RenderArguments& args, const std::string& fallback = "");
 
-// The frames of the range, first to last by its step.
+// The frames of the range, first to last by its step, or its list.
 std::vector<int> framesOf(const FrameRange& range);
 
 // Whether frame `frame` is complete: its output (and preview, if any) exists. Files are written

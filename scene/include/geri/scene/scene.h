@@ -23,10 +23,12 @@ namespace geri {
 enum class PixelFilter { Box, Tent, Gaussian };
 
 // The frames a render covers: start, start + step, … up to end (inclusive), frame k at time
-// k / fps seconds.
+// k / fps seconds; or, when `list` is not empty, the frames it holds (ascending, each once; a
+// command line's frame list), from start = its first to end = its last.
 struct FrameRange {
   int start = 0, end = 0, step = 1;
-  int count() const { return end < start ? 0 : (end - start) / step + 1; }
+  std::vector<int> list;
+  int count() const { return !list.empty() ? int(list.size()) : end < start ? 0 : (end - start) / step + 1; }
 };
 
 struct RenderSettings {
