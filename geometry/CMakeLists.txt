@@ -13,6 +13,7 @@ add_library(geri_geometry STATIC
   src/io/read_obj.cpp
   src/io/read_ply.cpp
   src/io/read_off.cpp
+  src/io/read_stl.cpp
   src/io/read_gltf.cpp
   src/io/gltf_layout.cpp
   src/io/gltf_primitive.cpp

@@ -2,7 +2,7 @@
 #  - GERI_FUZZ=ON (clang, cmake/Fuzz.cmake): one libFuzzer executable per target; tools/fuzz runs them.
 #  - With the tests: all targets in geri_fuzz_replay, which runs each target over its seed corpus
 #    and the inputs that once broke it (ctest -L fuzz).
-set(GERI_FUZZ_TARGETS fuzz_scene fuzz_obj fuzz_ply fuzz_gltf fuzz_mesh_ops fuzz_geometry_cache)
+set(GERI_FUZZ_TARGETS fuzz_scene fuzz_obj fuzz_ply fuzz_gltf fuzz_mesh_ops fuzz_geometry_cache fuzz_stl)
 
 function(geri_fuzz_target_setup target)
   # fuzz_gltf and fuzz_geometry_cache call the scene module's private glTF importer and cache

@@ -440,7 +440,7 @@ TEST_CASE("a missing file is an InputError naming it") {
 
 TEST_CASE("an unknown extension is an InputError listing the supported ones") {
   ScratchDir dir;
-  checkRejected(dir.write("model.stl", "solid x\n"), {".stl", ".obj", ".ply", ".off", ".gltf", ".glb"});
+  checkRejected(dir.write("model.3ds", "solid x\n"), {".3ds", ".obj", ".ply", ".off", ".stl", ".gltf", ".glb"});
   checkRejected(dir.write("model", "OFF\n0 0 0\n"), {"no extension"});
 }
 
@@ -749,21 +749,8 @@ TEST_CASE("OBJ: nan, inf and other words in coordinates are rejected with their 
   CHECK(geri::readMesh(dir.write("ok.obj", "v 0 0 0 # origin\nv 1e0 0 0\nv 0 1E+0 0\nf 1 2 3\n")).positions.size() == 3);
 }
 
-TEST_CASE("OBJ: a missing MTL file is an error naming it") {
-  ScratchDir dir;
-  checkRejected(dir.write("nomtl.obj", "v 0 0 0\nmtllib missing.mtl\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n"),
-                {"missing.mtl", ":2:", "mtllib"});
-}
-
-TEST_CASE("OBJ: faces beyond tinyobjloader's 255 corners are rejected rather than garbled") {
-  ScratchDir dir;
-  std::string obj;
-  for (int i = 0; i < 300; ++i) obj += "v " + std::to_string(std::cos(i * 0.02)) + " " + std::to_string(std::sin(i * 0.02)) + " 0\n";
-  obj += "f";
-  for (int i = 1; i <= 300; ++i) obj += " " + std::to_string(i);
-  obj += "\n";
-  checkRejected(dir.write("big.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n" + obj), {":305:", "face 1", "255"});
-}
+// A missing MTL file, undefined usemtl names and faces of more than 255 corners are read:
+// test_mesh_files.cpp.
 
 TEST_CASE("OBJ: damaged files never crash the reader") {
   ScratchDir dir;

@@ -168,7 +168,7 @@ std::function<int()> addMeshCommand(CLI::App& app) {
 
   auto info = std::make_shared<MeshInfoArguments>();
   CLI::App* infoCmd = mesh->add_subcommand("info", "Counts, bounds, validation findings and genus of a mesh");
-  infoCmd->add_option("input", info->input, "Mesh file (OBJ, PLY, OFF, glTF/GLB)")->required();
+  infoCmd->add_option("input", info->input, "Mesh file (OBJ, PLY, OFF, STL, glTF/GLB)")->required();
   infoCmd->add_flag("--json", info->json, "Print as JSON");
 
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
@@ -179,9 +179,9 @@ std::function<int()> addMeshCommand(CLI::App& app) {
     args->op = spec.op;
     CLI::App* cmd = mesh->add_subcommand(spec.op, "Apply the '" + spec.op + "' op (" + spec.help +
                                                       ") as a scene object's \"geometry\" list would");
-    cmd->add_option("input", args->input, spec.fromPoints ? "Input point cloud (PLY, OBJ)" : "Input mesh (OBJ, PLY, OFF, glTF/GLB)")
+    cmd->add_option("input", args->input, spec.fromPoints ? "Input point cloud (PLY, OBJ)" : "Input mesh (OBJ, PLY, OFF, STL, glTF/GLB)")
         ->required();
-    cmd->add_option("output", args->output, "Output mesh (OBJ, PLY, OFF)")->required();
+    cmd->add_option("output", args->output, "Output mesh (OBJ, PLY, OFF, STL)")->required();
     for (const GeometryOpParameter& p : spec.parameters) {
       const std::string flag = "--" + dashed(p.key);
       if (p.kind == GeometryOpParameter::Kind::Boolean)
@@ -189,7 +189,7 @@ std::function<int()> addMeshCommand(CLI::App& app) {
       else
         cmd->add_option(flag, args->values[p.key], optionHelp(p));
     }
-    cmd->add_flag("--ascii", args->ascii, "Write PLY as ASCII (default binary)");
+    cmd->add_flag("--ascii", args->ascii, "Write PLY or STL as ASCII (default binary)");
     cmd->add_flag("-q,--quiet", args->quiet, "No summary");
     const GeometryOpSpec* specPtr = &spec;
     runners.push_back({cmd, [args, specPtr] {

@@ -74,7 +74,7 @@ void addMeshCompareCommand(CLI::App& mesh, std::vector<std::pair<CLI::App*, std:
   auto args = std::make_shared<MeshCompareArguments>();
   CLI::App* cmd = mesh.add_subcommand(
       "compare", "Distances between two surfaces (Metro: Hausdorff, RMS, normal and curvature deviation)");
-  cmd->add_option("a", args->first, "Reference mesh (OBJ, PLY, OFF, glTF/GLB); its bounding-box diagonal is the unit")
+  cmd->add_option("a", args->first, "Reference mesh (OBJ, PLY, OFF, STL, glTF/GLB); its bounding-box diagonal is the unit")
       ->required();
   cmd->add_option("b", args->second, "Mesh compared with it")->required();
   cmd->add_option("--samples", args->samples, "Area-uniform samples per surface, besides every vertex")

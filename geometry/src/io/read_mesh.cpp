@@ -160,13 +160,14 @@ PolygonMesh readMesh(const std::string& path, MeshReadWarnings* warnings) {
   if (ext == ".obj") reader = &meshio::readObj;
   else if (ext == ".ply") reader = &meshio::readPly;
   else if (ext == ".off") reader = &meshio::readOff;
+  else if (ext == ".stl") reader = &meshio::readStl;
   else if (ext == ".gltf") reader = [](const std::string& p, MeshReadWarnings& w) { return meshio::readGltf(p, false, w); };
   else if (ext == ".glb") reader = [](const std::string& p, MeshReadWarnings& w) { return meshio::readGltf(p, true, w); };
   else
     meshio::fail(path, 0, "",
                  (ext.empty() ? std::string("mesh file has no extension") : "unsupported mesh file extension '" + ext + "'") +
-                     "; expected one of .obj, .ply, .off, .gltf, .glb (case-insensitive)");
-  requireReadableFile(path, "mesh", "OBJ, PLY, OFF or glTF");
+                     "; expected one of .obj, .ply, .off, .stl, .gltf, .glb (case-insensitive)");
+  requireReadableFile(path, "mesh", "OBJ, PLY, OFF, STL or glTF");
   MeshReadWarnings dropped;
   PolygonMesh mesh = reader(path, warnings ? *warnings : dropped);
   checkMeshIndices(mesh, path);

@@ -93,14 +93,55 @@ std::string trimmed(std::string s) {
   return s;
 }
 
-// The MTL file named in tinyobjloader's "Material file [ name ] not found" warning, or "".
+// The MTL file named in tinyobjloader's first "Material file [ name ] not found" warning, or ""
+// when every 'mtllib' line found one of its files ("Failed to load material file(s)" is its
+// word for a line none of whose files exists).
 std::string missingMaterialFile(const std::string& warnings) {
+  if (warnings.find("Failed to load material file") == std::string::npos) return "";
   const char* const kMarker = "Material file [ ";
   const size_t at = warnings.find(kMarker);
   if (at == std::string::npos) return "";
   const size_t begin = at + std::strlen(kMarker);
   const size_t end = warnings.find(" ]", begin);
   return end == std::string::npos ? "" : warnings.substr(begin, end - begin);
+}
+
+// The names of tinyobjloader's "material [ 'name' ] not found in .mtl" warnings (a 'usemtl' of a
+// name no MTL defines; its faces get material id -1), each once, in file order.
+std::vector<std::string> undefinedMaterialNames(const std::string& warnings) {
+  const char* const kMarker = "material [ '";
+  std::vector<std::string> names;
+  for (size_t at = warnings.find(kMarker); at != std::string::npos; at = warnings.find(kMarker, at + 1)) {
+    const size_t begin = at + std::strlen(kMarker);
+    const size_t end = warnings.find("' ] not found", begin);
+    if (end == std::string::npos) break;
+    std::string name = warnings.substr(begin, end - begin);
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(std::move(name));
+  }
+  return names;
+}
+
+// The corner count of every face ('f' line of at least three vertices) in file order, which is
+// the order of tinyobjloader's shapes and their faces; for files with faces of more than 255
+// corners, whose counts tinyobjloader keeps in a byte.
+std::vector<uint32_t> faceSizesInFile(const std::string& path) {
+  const FileBytes file(path);
+  const std::string_view text = file.view();
+  std::vector<uint32_t> sizes;
+  forEachLine(text, [&](int, size_t p, size_t end) {
+    if (p + 1 < end && text[p] == 'f' && (text[p + 1] == ' ' || text[p + 1] == '\t')) {
+      uint32_t arguments = 0;
+      bool inArgument = false;
+      for (size_t q = p + 1; q < end && text[q] != '#'; ++q) {
+        const bool blank = std::isspace(static_cast<unsigned char>(text[q])) != 0;
+        if (!blank && !inArgument) ++arguments;
+        inArgument = !blank;
+      }
+      if (arguments >= 3) sizes.push_back(arguments);
+    }
+    return false;
+  });
+  return sizes;
 }
 
 int lineOfMtllib(const std::string& path, const std::string& library) {
@@ -232,7 +273,7 @@ PointCloud readObjPoints(const std::string& path) {
   return cloud;
 }
 
-PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
+PolygonMesh readObj(const std::string& path, MeshReadWarnings& warnings) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;
   config.vertex_color = false;
@@ -241,11 +282,20 @@ PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
 
   tinyobj::ObjReader reader;
   parseObjFile(path, config, reader);
+  // A missing MTL file or a 'usemtl' of an undefined name leaves faces without a material
+  // (id -1), as a mesh without MTL has: the scene object's own material then applies.
   const std::string missingLibrary = missingMaterialFile(reader.Warning());
-  if (!missingLibrary.empty())
-    fail(path, lineOfMtllib(path, missingLibrary), "mtllib",
-         "material library '" + missingLibrary + "' not found (looked in '" + config.mtl_search_path +
-             "'); expected the MTL file the OBJ names to exist, relative to the OBJ's directory");
+  if (!missingLibrary.empty()) {
+    const int line = lineOfMtllib(path, missingLibrary);
+    warnings.push_back(path + (line ? ":" + std::to_string(line) : std::string()) + ": material library '" +
+                       missingLibrary + "' not found (looked in '" + config.mtl_search_path +
+                       "'); its materials are left out, the faces take the object's material");
+  } else if (const std::vector<std::string> undefined = undefinedMaterialNames(reader.Warning()); !undefined.empty()) {
+    std::string names;
+    for (const std::string& name : undefined) names += (names.empty() ? "'" : ", '") + name + "'";
+    warnings.push_back(path + ": usemtl of " + (undefined.size() == 1 ? "material " : "materials ") + names +
+                       ", which no MTL file defines; those faces take the object's material");
+  }
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   PolygonMesh mesh;
@@ -274,9 +324,38 @@ PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
   }
   const int materialCount = int(mesh.materials.size());
 
-  size_t cornerTotal = 0;
-  for (const auto& shape : reader.GetShapes()) cornerTotal += shape.mesh.indices.size();
+  size_t cornerTotal = 0, faceTotal = 0, declaredCorners = 0;
+  for (const auto& shape : reader.GetShapes()) {
+    cornerTotal += shape.mesh.indices.size();
+    faceTotal += shape.mesh.num_face_vertices.size();
+    for (unsigned char size : shape.mesh.num_face_vertices) declaredCorners += size;
+    if (shape.mesh.material_ids.size() != shape.mesh.num_face_vertices.size())
+      fail(path, 0, "", "tinyobjloader returned " + std::to_string(shape.mesh.material_ids.size()) +
+                            " face materials for " + std::to_string(shape.mesh.num_face_vertices.size()) +
+                            " faces; expected one per face");
+  }
   mesh.faceIndices.reserve(cornerTotal);
+  // tinyobjloader keeps each face's corner count in a byte (modulo 256) but all its corners: the
+  // counts only add up when no face has more than 255. Otherwise the counts come from the
+  // file's 'f' lines, accepted only when they agree with tinyobjloader's on every face (equal
+  // modulo 256, the same number of faces, the same corner total).
+  std::vector<uint32_t> largeFaceSizes;
+  if (declaredCorners != cornerTotal) {
+    largeFaceSizes = faceSizesInFile(path);
+    bool agree = largeFaceSizes.size() == faceTotal;
+    size_t fileCorners = 0, face = 0;
+    for (const auto& shape : reader.GetShapes())
+      for (size_t f = 0; agree && f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
+        agree = (largeFaceSizes[face] & 0xFF) == shape.mesh.num_face_vertices[f];
+        fileCorners += largeFaceSizes[face];
+      }
+    if (!agree || fileCorners != cornerTotal)
+      fail(path, 0, "f statements",
+           "the faces' corner counts in the file (" + std::to_string(largeFaceSizes.size()) + " faces, " +
+               std::to_string(fileCorners) + " corners) disagree with what tinyobjloader read (" +
+               std::to_string(faceTotal) + " faces, " + std::to_string(cornerTotal) +
+               " corners); expected one 'f' line per face, its vertices separated by blanks");
+  }
 
   // Corners without a normal (or uv) while others have one are marked kMissing and filled in
   // below, so that the attribute stays one-per-corner as PolygonMesh requires.
@@ -289,23 +368,9 @@ PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
   size_t face = 0;
   for (const auto& shape : reader.GetShapes()) {
     const tinyobj::mesh_t& m = shape.mesh;
-    size_t declaredCorners = 0;
-    for (unsigned char size : m.num_face_vertices) declaredCorners += size;
-    if (declaredCorners != m.indices.size() || m.material_ids.size() != m.num_face_vertices.size()) {
-      size_t ordinal = 0;
-      int line = 0;
-      scanStatements(path, "f", [&](int statementLine, size_t arguments) {
-        if (arguments > 255) line = statementLine;
-        ordinal += arguments >= 3 && !line ? 1 : 0;
-        return line != 0;
-      });
-      fail(path, line, line ? "face " + std::to_string(ordinal) : std::string(),
-           "face has more than 255 vertices, which tinyobjloader cannot represent; expected at most 255 per face");
-    }
-
     size_t corner = 0;
     for (size_t f = 0; f < m.num_face_vertices.size(); ++f, ++face) {
-      const uint32_t size = m.num_face_vertices[f];
+      const uint32_t size = largeFaceSizes.empty() ? m.num_face_vertices[f] : largeFaceSizes[face];
       const auto where = [&] { return "face " + std::to_string(face); };
       for (uint32_t k = 0; k < size; ++k, ++corner) {
         const tinyobj::index_t& index = m.indices[corner];

@@ -128,9 +128,15 @@ std::vector<std::string> splitWords(const char* begin, const char* end) {
   return words;
 }
 
-PlyHeader parseHeader(std::string_view text, const std::string& path) {
+// Lines whose first word is no PLY keyword are read as comments: Blender 2.4x wrote "Created
+// by Blender3D 247 - www.blender.org, source file: ..." into the header, scanners write
+// "obj_info ..." lines. One warning names the first of them and says how many there were.
+PlyHeader parseHeader(std::string_view text, const std::string& path, MeshReadWarnings& warnings) {
   PlyHeader header;
   bool sawFormat = false;
+  int firstUnknownLine = 0;
+  std::string firstUnknownText;
+  size_t unknownLines = 0;
   size_t pos = 0;
   int line = 0;
   for (;;) {
@@ -139,6 +145,7 @@ PlyHeader parseHeader(std::string_view text, const std::string& path) {
     if (newline == std::string_view::npos)
       fail(path, line, "header", "file ends inside the header; expected a line 'end_header'");
     const auto words = splitWords(text.data() + pos, text.data() + newline);
+    const size_t lineStart = pos;
     pos = newline + 1;
 
     if (line == 1) {
@@ -151,7 +158,7 @@ PlyHeader parseHeader(std::string_view text, const std::string& path) {
     }
     if (words.empty()) continue;
     const std::string& keyword = words[0];
-    if (keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword == "comment") continue;
     if (keyword == "end_header") break;
     if (keyword == "format") {
       if (sawFormat) fail(path, line, "header", "second 'format' line; expected exactly one");
@@ -197,11 +204,22 @@ PlyHeader parseHeader(std::string_view text, const std::string& path) {
              "<name>' with types char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)");
       header.elements.back().properties.push_back(std::move(property));
     } else {
-      fail(path, line, "header",
-           "unknown header keyword '" + keyword + "'; expected format, element, property, comment or end_header");
+      if (unknownLines++ == 0) {
+        firstUnknownLine = line;
+        size_t end = newline;
+        while (end > lineStart && (text[end - 1] == '\r' || text[end - 1] == ' ' || text[end - 1] == '\t')) --end;
+        size_t begin = lineStart;
+        while (begin < end && (text[begin] == ' ' || text[begin] == '\t')) ++begin;
+        firstUnknownText = std::string(text.substr(begin, std::min<size_t>(end - begin, 80)));
+        if (end - begin > 80) firstUnknownText += "...";
+      }
     }
   }
   if (!sawFormat) fail(path, line, "header", "no 'format' line in the header; expected one");
+  if (unknownLines > 0)
+    warnings.push_back(path + ":" + std::to_string(firstUnknownLine) + ": header line '" + firstUnknownText +
+                       "' is no PLY keyword (format, element, property, comment, end_header); read as a comment" +
+                       (unknownLines > 1 ? " (as were " + std::to_string(unknownLines - 1) + " more such lines)" : ""));
   header.bodyOffset = pos;
   header.bodyLine = line + 1;
   return header;
@@ -637,10 +655,10 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
 
 namespace {
 
-PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
+PolygonMesh readPlyFile(const std::string& path, bool withFaces, MeshReadWarnings& warnings) {
   const FileBytes file(path);
   const std::string_view text = file.view();
-  PlyHeader header = parseHeader(text, path);
+  PlyHeader header = parseHeader(text, path, warnings);
   const Layout layout = assignRoles(header, path, withFaces);
   checkCountsAgainstFileSize(header, text.size() - header.bodyOffset, path);
 
@@ -657,10 +675,11 @@ PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
 
 }  // namespace
 
-PolygonMesh readPly(const std::string& path, MeshReadWarnings& /*warnings*/) { return readPlyFile(path, true); }
+PolygonMesh readPly(const std::string& path, MeshReadWarnings& warnings) { return readPlyFile(path, true, warnings); }
 
 PointCloud readPlyPoints(const std::string& path) {
-  PolygonMesh vertices = readPlyFile(path, false);
+  MeshReadWarnings dropped;  // point clouds have no warnings channel
+  PolygonMesh vertices = readPlyFile(path, false, dropped);
   PointCloud cloud;
   cloud.positions = std::move(vertices.positions);
   cloud.normals = std::move(vertices.normals.values);

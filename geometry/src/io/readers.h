@@ -21,6 +21,7 @@ namespace geri::meshio {
 PolygonMesh readObj(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readPly(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readOff(const std::string& path, MeshReadWarnings& warnings);
+PolygonMesh readStl(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& warnings);
 // The vertices alone, for point clouds (readPointCloud): PLY's vertex element (a face element,
 // if any, skipped) and OBJ's 'v' and 'vn' lines (normals only when there is one per 'v').

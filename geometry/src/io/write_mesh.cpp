@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cerrno>
 #include <charconv>
 #include <cstdint>
@@ -372,6 +373,90 @@ void offText(const PolygonMesh& mesh, OutputFile& out) {
   }
 }
 
+// ---- STL ------------------------------------------------------------------------------------
+
+// STL holds triangles only, each with its own corners and a facet normal: polygons are
+// triangulated as the geometry stage does (toTriangleMesh), normals, UVs and materials dropped.
+struct StlTriangles {
+  std::vector<Vec3f> positions;
+  std::vector<uint32_t> corners;  // 3 per triangle
+};
+
+StlTriangles stlTriangles(const PolygonMesh& mesh) {
+  StlTriangles out;
+  const bool allTriangles = std::all_of(mesh.faceSizes.begin(), mesh.faceSizes.end(), [](uint32_t n) { return n == 3; });
+  if (allTriangles) {
+    out.positions = mesh.positions;
+    out.corners = mesh.faceIndices;
+    return out;
+  }
+  PolygonMesh shape;  // positions and faces alone: nothing to split vertices for
+  shape.positions = mesh.positions;
+  shape.faceSizes = mesh.faceSizes;
+  shape.faceIndices = mesh.faceIndices;
+  TriangleMesh triangles = toTriangleMesh(shape);
+  out.positions = std::move(triangles.positions);
+  out.corners = std::move(triangles.triangles);
+  return out;
+}
+
+// The unit normal of the triangle's winding (right-handed), or zero for a degenerate one.
+Vec3f facetNormal(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  const Vec3f n = cross(b - a, c - a);
+  const float l = length(n);
+  return l > 0.0f && std::isfinite(l) ? n / l : Vec3f(0.0f);
+}
+
+void stlBinary(const StlTriangles& mesh, OutputFile& out) {
+  // The header must not start with "solid": readers that trust that word would take it for ASCII.
+  std::string header = "binary STL written by geri";
+  header.resize(80, ' ');
+  out.append(header);
+  char* p = out.reserve(4);
+  p = putLittleEndian32(p, uint32_t(mesh.corners.size() / 3));
+  out.commit(p);
+  for (size_t t = 0; t < mesh.corners.size(); t += 3) {
+    const Vec3f& a = mesh.positions[mesh.corners[t]];
+    const Vec3f& b = mesh.positions[mesh.corners[t + 1]];
+    const Vec3f& c = mesh.positions[mesh.corners[t + 2]];
+    const Vec3f n = facetNormal(a, b, c);
+    p = out.reserve(50);
+    for (const Vec3f* v : {&n, &a, &b, &c}) {
+      p = putLittleEndianFloat(p, v->x);
+      p = putLittleEndianFloat(p, v->y);
+      p = putLittleEndianFloat(p, v->z);
+    }
+    *p++ = 0, *p++ = 0;  // attribute bytes
+    out.commit(p);
+  }
+}
+
+void stlAscii(const StlTriangles& mesh, OutputFile& out) {
+  out.append("solid geri\n");
+  const auto putVec3 = [](char* p, const Vec3f& v) {
+    p = putFloat(p, v.x), *p++ = ' ';
+    p = putFloat(p, v.y), *p++ = ' ';
+    return putFloat(p, v.z);
+  };
+  for (size_t t = 0; t < mesh.corners.size(); t += 3) {
+    const Vec3f& a = mesh.positions[mesh.corners[t]];
+    const Vec3f& b = mesh.positions[mesh.corners[t + 1]];
+    const Vec3f& c = mesh.positions[mesh.corners[t + 2]];
+    char* p = out.reserve(4 * 3 * (kMaxFloatChars + 1) + 128);
+    const auto put = [&p](const char* text) {
+      const size_t n = std::strlen(text);
+      std::memcpy(p, text, n);
+      p += n;
+    };
+    put("  facet normal "), p = putVec3(p, facetNormal(a, b, c));
+    put("\n    outer loop\n");
+    for (const Vec3f* v : {&a, &b, &c}) put("      vertex "), p = putVec3(p, *v), *p++ = '\n';
+    put("    endloop\n  endfacet\n");
+    out.commit(p);
+  }
+  out.append("endsolid geri\n");
+}
+
 // ---- Writing the bytes ----------------------------------------------------------------------
 
 // A name beside `target` no other writer (process or thread) uses at the same time; hidden, so
@@ -446,17 +531,18 @@ void OutputFile::finish() {
 }  // namespace
 
 void writeMesh(const PolygonMesh& mesh, const std::string& path, const MeshWriteOptions& options) {
-  enum class Format { Obj, Ply, Off };
+  enum class Format { Obj, Ply, Off, Stl };
   const std::string ext = lowercaseExtension(path);
   Format format;
   if (ext == ".obj") format = Format::Obj;
   else if (ext == ".ply") format = Format::Ply;
   else if (ext == ".off") format = Format::Off;
+  else if (ext == ".stl") format = Format::Stl;
   else
     failInput(path, "",
               (ext.empty() ? std::string("mesh file name has no extension")
                            : "unsupported extension '" + ext + "' for writing a mesh") +
-                  "; expected one of .obj, .ply, .off (case-insensitive)");
+                  "; expected one of .obj, .ply, .off, .stl (case-insensitive)");
 
   if (!mesh.vertexAttributes.empty() && format != Format::Ply)
     failInput(path, "", "per-vertex attributes (" + mesh.vertexAttributes.front().name +
@@ -492,6 +578,17 @@ void writeMesh(const PolygonMesh& mesh, const std::string& path, const MeshWrite
     OutputFile out(path);
     if (options.binary) plyBinary(mesh, layout, extras, header, wideCounts, out);
     else plyAscii(mesh, layout, extras, header, out);
+    out.finish();
+    return;
+  }
+  if (format == Format::Stl) {
+    const StlTriangles triangles = stlTriangles(mesh);
+    if (triangles.corners.size() / 3 > std::numeric_limits<uint32_t>::max())
+      failInput(path, "", std::to_string(triangles.corners.size() / 3) +
+                              " triangles; binary STL holds at most 2^32 - 1");
+    OutputFile out(path);
+    if (options.binary) stlBinary(triangles, out);
+    else stlAscii(triangles, out);
     out.finish();
     return;
   }

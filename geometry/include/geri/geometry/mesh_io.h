@@ -1,4 +1,5 @@
-// Reading meshes from files: OBJ (with its MTL), PLY (ASCII and binary), OFF, glTF 2.0 (.gltf/.glb).
+// Reading meshes from files: OBJ (with its MTL), PLY (ASCII and binary), OFF, STL (binary and
+// ASCII, corners welded), glTF 2.0 (.gltf/.glb). What each reads, ignores and refuses: docs/mesh-formats.md.
 #pragma once
 
 #include "geri/geometry/mesh.h"

@@ -1,4 +1,4 @@
-// Writing meshes to files: OBJ (no MTL), PLY (binary little-endian or ASCII) and OFF, the
+// Writing meshes to files: OBJ (no MTL), PLY and STL (binary little-endian or ASCII) and OFF, the
 // counterpart of readMesh() (mesh_io.h) for the formats it reads back.
 #pragma once
 
@@ -11,7 +11,7 @@
 namespace geri {
 
 struct MeshWriteOptions {
-  // PLY only: binary little-endian (true) or ASCII (false). The other formats are always text.
+  // PLY and STL: binary little-endian (true) or ASCII (false). OBJ and OFF are always text.
   bool binary = true;
 };
 
@@ -24,10 +24,13 @@ struct MeshWriteOptions {
 //   per corner, vertices are split where corners disagree (as toTriangleMesh() does); polygons
 //   stay polygons.
 // - .off: positions and faces only.
+// - .stl: triangles only (polygons triangulated as toTriangleMesh() does), each with the unit
+//   normal of its winding as facet normal (zero for a degenerate one) and zero attribute bytes;
+//   normals, UVs and materials are not written.
 // The file is written to a temporary file in the same folder and renamed into place, so `path`
 // never holds partial output; missing parent folders are created. Throws InputError (naming
 // `path`) for an unknown extension, a mesh that fails checkMeshIndices(), vertex attributes
-// for OBJ or OFF (which cannot store them), or attributes with unusable names or sizes; RuntimeError naming `path` when the file cannot be created or written.
+// for OBJ, OFF or STL (which cannot store them), or attributes with unusable names or sizes; RuntimeError naming `path` when the file cannot be created or written.
 void writeMesh(const PolygonMesh& mesh, const std::string& path, const MeshWriteOptions& options = {});
 
 }  // namespace geri
