@@ -69,6 +69,10 @@ add_test(NAME cli.mesh.subdivide
   COMMAND ${CMAKE_COMMAND} -DGERI=$<TARGET_FILE:geri> -DIN=${MESHES}/bunny.off -DOUT=${CLI_OUT}/bunny-loop2.ply
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_mesh_op.cmake)
 set_tests_properties(cli.mesh.subdivide PROPERTIES LABELS cli)
+add_test(NAME cli.mesh.stl
+  COMMAND ${CMAKE_COMMAND} -DGERI=$<TARGET_FILE:geri> -DIN=${MESHES}/bunny.off -DOUT=${CLI_OUT}/bunny-loop1
+          -DVERTICES=13934 -DFACES=27864 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_mesh_stl.cmake)
+set_tests_properties(cli.mesh.stl PROPERTIES LABELS cli)
 function(geri_cli_mesh_bad name pattern)
   add_test(NAME cli.mesh.bad.${name} COMMAND geri mesh ${ARGN})
   set_tests_properties(cli.mesh.bad.${name} PROPERTIES LABELS cli WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "${pattern}")
