@@ -572,7 +572,13 @@ TEST_CASE("PLY: malformed headers name the header line") {
     return s;
   };
   checkRejected(dir.write("type.ply", variant("property float nx", "property float128 nx")), {":8:", "property"});
-  checkRejected(dir.write("keyword.ply", variant("comment a unit cube", "colour a unit cube")), {":3:", "colour"});
+  {  // a line that is no keyword is read as a comment, with a warning (more in test_mesh_files.cpp)
+    geri::MeshReadWarnings warnings;
+    CHECK(geri::readMesh(dir.write("keyword.ply", variant("comment a unit cube", "colour a unit cube")), &warnings)
+              .faceCount() == 6);
+    REQUIRE(warnings.size() == 1);
+    CHECK(contains(warnings[0], "keyword.ply:3: header line 'colour a unit cube'"));
+  }
   checkRejected(dir.write("format.ply", variant("format ascii 1.0", "format utf8 1.0")), {":2:", "utf8"});
   checkRejected(dir.write("magic.ply", variant("ply\n", "PLY\n")), {":1:", "ply"});
   checkRejected(dir.write("noend.ply", good.substr(0, good.find("end_header"))), {"end_header"});

@@ -386,9 +386,10 @@ TEST_CASE("bad requests are InputErrors naming the path") {
     }
     return "<no InputError>";
   };
-  const std::string stl = dir.path("mesh.stl");
-  CHECK(messageOf(stl, {}).find(stl) != std::string::npos);
-  CHECK(messageOf(stl, {}).find("'.stl'") != std::string::npos);
+  const std::string unknown = dir.path("mesh.3mf");
+  CHECK(messageOf(unknown, {}).find(unknown) != std::string::npos);
+  CHECK(messageOf(unknown, {}).find("'.3mf'") != std::string::npos);
+  CHECK(messageOf(unknown, {}).find(".obj, .ply, .off, .stl") != std::string::npos);
   CHECK(messageOf(dir.path("mesh"), {}).find("no extension") != std::string::npos);
 
   const std::vector<float> values(mesh.positions.size(), 1.0f), short_(3, 1.0f);
@@ -396,6 +397,7 @@ TEST_CASE("bad requests are InputErrors naming the path") {
   const Attributes good = {{"k", 1, values}};
   CHECK(messageOf(dir.path("mesh.obj"), good).find("only be written to PLY") != std::string::npos);
   CHECK(messageOf(dir.path("mesh.off"), good).find("only be written to PLY") != std::string::npos);
+  CHECK(messageOf(dir.path("mesh.stl"), good).find("only be written to PLY") != std::string::npos);
   for (const Attributes& bad : {Attributes{{"k", 1, short_}}, Attributes{{"", 1, values}}, Attributes{{"two words", 1, values}},
                                 Attributes{{"x", 1, values}}, Attributes{{"k", 1, values}, {"k", 1, values}},
                                 Attributes{{"k", 2, values}}}) {
