@@ -342,13 +342,12 @@ PolygonMesh readObj(const std::string& path, MeshReadWarnings& warnings) {
   std::vector<uint32_t> largeFaceSizes;
   if (declaredCorners != cornerTotal) {
     largeFaceSizes = faceSizesInFile(path);
-    bool agree = largeFaceSizes.size() == faceTotal;
     size_t fileCorners = 0, face = 0;
+    for (const uint32_t size : largeFaceSizes) fileCorners += size;
+    bool agree = largeFaceSizes.size() == faceTotal;
     for (const auto& shape : reader.GetShapes())
-      for (size_t f = 0; agree && f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
+      for (size_t f = 0; agree && f < shape.mesh.num_face_vertices.size(); ++f, ++face)
         agree = (largeFaceSizes[face] & 0xFF) == shape.mesh.num_face_vertices[f];
-        fileCorners += largeFaceSizes[face];
-      }
     if (!agree || fileCorners != cornerTotal)
       fail(path, 0, "f statements",
            "the faces' corner counts in the file (" + std::to_string(largeFaceSizes.size()) + " faces, " +
