@@ -16,6 +16,8 @@ add_library(geri_geometry STATIC
   src/io/read_gltf.cpp
   src/io/gltf_layout.cpp
   src/io/gltf_primitive.cpp
+  src/io/gltf_draco.cpp
+  src/io/gltf_meshopt.cpp
   src/io/write_mesh.cpp
   # spatial: nearest-point indices over triangles and points
   src/spatial/triangle_bvh.cpp
@@ -44,7 +46,14 @@ add_library(geri_geometry STATIC
 )
 target_include_directories(geri_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenSubdiv::osdCPU TBB::tbb nanoflann::nanoflann)
+# Draco statically, right after the files of libtinygltf and the libstb it needs: Debian's
+# libdraco (.so and .a) carries a tinygltf and an stb of its own (for its glTF tools), a
+# different build whose TinyGLTF::Load* would otherwise resolve geri's calls (and fail: it has
+# no file-system callbacks). With both named first on the link line (by file, which CMake does
+# not merge with the targets it moves later; libstb kept although nothing of geri calls it, so that
+# its symbols count for libtinygltf), the linker takes only the decoder from the archive.
+find_library(GERI_STB_LIBRARY NAMES stb REQUIRED)
+target_link_libraries(geri_geometry PUBLIC geri_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF $<TARGET_FILE:TinyGLTF::TinyGLTF> -Wl,--push-state,--no-as-needed ${GERI_STB_LIBRARY} -Wl,--pop-state draco::draco_static meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json OpenSubdiv::osdCPU TBB::tbb nanoflann::nanoflann)
 geri_target_defaults(geri_geometry)
 
 # The library's private headers (src/<family>/*_internal.h, spatial/, common/) for the tests and

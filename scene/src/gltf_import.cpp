@@ -88,8 +88,15 @@ void GltfFile::requireNumbers(const std::vector<double>& values, size_t expected
 
 namespace {
 
-// Extensions geri implements; any other one in extensionsRequired stops the import.
-const std::vector<std::string> kSupportedExtensions{"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+// Extensions geri implements: the vertex-data ones of the primitive reader and the scene's own;
+// any other one in extensionsRequired stops the import. A new extension is one line here.
+const std::vector<std::string> kSupportedExtensions = [] {
+  std::vector<std::string> extensions = gltf::geometryExtensions();
+  for (const char* name : {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
+                           "KHR_materials_transmission", "KHR_materials_ior"})
+    extensions.push_back(name);
+  return extensions;
+}();
 
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
@@ -121,13 +128,7 @@ class GltfImporter {
   }
 
  private:
-  void checkRequiredExtensions() const {
-    for (const std::string& extension : file_.model.extensionsRequired)
-      if (std::find(kSupportedExtensions.begin(), kSupportedExtensions.end(), extension) == kSupportedExtensions.end())
-        file_.fail("extensionsRequired", "the file requires extension " + extension +
-                                             ", which geri does not implement; geri implements " +
-                                             joinQuoted(kSupportedExtensions));
-  }
+  void checkRequiredExtensions() const { gltf::checkRequiredExtensions(file_.source, kSupportedExtensions); }
 
   void noteIgnoredFileFeatures() {
     const tinygltf::Model& model = file_.model;
@@ -229,8 +230,7 @@ void importGltf(const GltfInclude& include, Scene& scene) {
   const std::string problem = gltf::containerProblem(include.path, binary);
   if (!problem.empty()) throw InputError({include.path, 0, 0, ""}, problem + includedFrom(include));
   try {
-    ok = binary ? loader.LoadBinaryFromFile(&model, &errors, &warnings, include.path)
-                : loader.LoadASCIIFromFile(&model, &errors, &warnings, include.path);
+    ok = gltf::loadModel(loader, model, errors, warnings, include.path, binary);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {

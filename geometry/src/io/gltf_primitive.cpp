@@ -2,6 +2,8 @@
 
 #include "geri/core/error.h"
 #include "geri/geometry/gltf_layout.h"
+#include "gltf_draco.h"
+#include "gltf_meshopt.h"
 
 // Debian ships tinygltf as a shared library with the implementation compiled in.
 #include <tiny_gltf.h>
@@ -9,11 +11,27 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <set>
 #include <utility>
 
 namespace geri::gltf {
 
+struct GltfSource::Decoded {
+  std::map<size_t, std::vector<unsigned char>> views;      // meshopt buffer views, decoded
+  std::map<size_t, std::vector<unsigned char>> accessors;  // accessors of Draco primitives, tightly packed
+  std::set<std::pair<size_t, size_t>> dracoPrimitives;     // (mesh, primitive) decoded into `accessors`
+};
+
+const std::vector<std::string>& geometryExtensions() {
+  static const std::vector<std::string> extensions{"KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                                   "KHR_meshopt_compression", "KHR_mesh_quantization"};
+  return extensions;
+}
+
 namespace {
+
+constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
 
 // Elements an accessor without a bufferView (zeros plus sparse substitutions) may have: nothing
 // in the file bounds its count, so a limit does.
@@ -57,6 +75,93 @@ double decodeComponent(const unsigned char* p, int componentType, bool normalize
   return 0;
 }
 
+const tinygltf::Value* extensionObject(const tinygltf::ExtensionMap& extensions, const char* name) {
+  const auto it = extensions.find(name);
+  return it == extensions.end() || !it->second.IsObject() ? nullptr : &it->second;
+}
+
+// A non-negative integer member of an extension object; `fallback` when absent.
+size_t extensionCount(const GltfSource& source, const tinygltf::Value& object, const char* key,
+                      const std::string& element, bool required, size_t fallback = 0) {
+  if (!object.Has(key)) {
+    if (required) source.fail(element, std::string("has no ") + key + "; the extension requires it");
+    return fallback;
+  }
+  const tinygltf::Value& value = object.Get(key);
+  const double number = value.IsNumber() || value.IsInt() ? value.GetNumberAsDouble() : -1.0;
+  if (!(number >= 0 && number <= 9.0e15) || number != std::floor(number))
+    source.fail(element, std::string(key) + " is not a non-negative integer");
+  return size_t(number);
+}
+
+std::string extensionString(const tinygltf::Value& object, const char* key, const std::string& fallback) {
+  return object.Has(key) && object.Get(key).IsString() ? object.Get(key).Get<std::string>() : fallback;
+}
+
+struct ViewData {
+  const unsigned char* bytes = nullptr;
+  size_t size = 0;
+};
+
+// The bytes `size` from `offset` of buffer `bufferIndex`, checked to lie inside it; `element`
+// names what reads them in messages.
+ViewData bufferSlice(const GltfSource& source, int bufferIndex, size_t offset, size_t size, const std::string& element,
+                     const std::string& readBy) {
+  const tinygltf::Model& model = source.model();
+  source.checkIndex(bufferIndex, model.buffers.size(), element, "buffer");
+  const tinygltf::Buffer& buffer = model.buffers[size_t(bufferIndex)];
+  const size_t bufferBytes = buffer.data.size();
+  if (offset > bufferBytes || size > bufferBytes - offset) {
+    // A meshopt fallback buffer may have no data at all (EXT_meshopt_compression, "Fallback buffers").
+    for (const char* name : kMeshoptExtensions)
+      if (bufferBytes == 0 && extensionObject(buffer.extensions, name))
+        source.fail(element, "lies in " + source.bufferName(size_t(bufferIndex)) + ", a " + name +
+                                 " fallback buffer without data; read by " + readBy +
+                                 "; expected the view to carry the compressed data");
+    source.fail(element, "bytes " + std::to_string(offset) + " + " + std::to_string(size) + " are out of range of " +
+                             source.bufferName(size_t(bufferIndex)) + ", which has " + std::to_string(bufferBytes) +
+                             " bytes; read by " + readBy);
+  }
+  return {buffer.data.data() + offset, size};
+}
+
+// "The bytes of buffer view v": meshopt-compressed views decoded from their compressed source
+// (once; the source keeps them), other views the slice of their buffer. `readBy` names the
+// reader in messages.
+ViewData bufferViewData(const GltfSource& source, int viewIndex, const std::string& readBy) {
+  const tinygltf::Model& model = source.model();
+  const tinygltf::BufferView& view = model.bufferViews[size_t(viewIndex)];
+  const std::string viewName = source.bufferViewName(size_t(viewIndex));
+  for (const char* name : kMeshoptExtensions) {
+    const tinygltf::Value* extension = extensionObject(view.extensions, name);
+    if (!extension) continue;
+    auto& decodedViews = source.decoded().views;
+    auto it = decodedViews.find(size_t(viewIndex));
+    if (it == decodedViews.end()) {
+      const std::string element = viewName + ".extensions." + name;
+      const size_t buffer = extensionCount(source, *extension, "buffer", element, true);
+      if (buffer > size_t(INT32_MAX)) source.fail(element, "buffer " + std::to_string(buffer) + " does not exist");
+      const ViewData compressed =
+          bufferSlice(source, int(buffer), extensionCount(source, *extension, "byteOffset", element, false),
+                      extensionCount(source, *extension, "byteLength", element, true), element, readBy);
+      MeshoptView layout;
+      layout.byteStride = extensionCount(source, *extension, "byteStride", element, true);
+      layout.count = extensionCount(source, *extension, "count", element, true);
+      layout.mode = extensionString(*extension, "mode", "");
+      layout.filter = extensionString(*extension, "filter", "NONE");
+      if (layout.count != 0 && layout.byteStride > view.byteLength / layout.count)
+        source.fail(element, std::to_string(layout.count) + " elements of " + std::to_string(layout.byteStride) +
+                                 " bytes do not fit the view's byteLength " + std::to_string(view.byteLength));
+      std::vector<unsigned char> decoded;
+      const std::string problem = decodeMeshopt(compressed.bytes, compressed.size, layout, decoded);
+      if (!problem.empty()) source.fail(element, problem + "; read by " + readBy);
+      it = decodedViews.emplace(size_t(viewIndex), std::move(decoded)).first;
+    }
+    return {it->second.data(), it->second.size()};
+  }
+  return bufferSlice(source, view.buffer, view.byteOffset, view.byteLength, viewName, readBy);
+}
+
 // The first byte of `count` elements of `elementBytes`, `stride` apart, from `offset` into a
 // buffer view, after checking that all of them lie inside the view and the view inside its buffer.
 const unsigned char* viewBytes(const GltfSource& source, int viewIndex, size_t offset, size_t stride,
@@ -64,19 +169,13 @@ const unsigned char* viewBytes(const GltfSource& source, int viewIndex, size_t o
                                const std::string& usedAs) {
   const tinygltf::Model& model = source.model();
   source.checkIndex(viewIndex, model.bufferViews.size(), accessorName, "bufferView");
-  const tinygltf::BufferView& view = model.bufferViews[size_t(viewIndex)];
   const std::string viewName = source.bufferViewName(size_t(viewIndex));
-  source.checkIndex(view.buffer, model.buffers.size(), viewName, "buffer");
-  const size_t bufferBytes = model.buffers[size_t(view.buffer)].data.size();
-  if (view.byteOffset > bufferBytes || view.byteLength > bufferBytes - view.byteOffset)
-    source.fail(viewName, "bytes " + std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) +
-                              " are out of range of " + source.bufferName(size_t(view.buffer)) + ", which has " +
-                              std::to_string(bufferBytes) + " bytes; read by " + accessorName + usedAs);
+  const ViewData view = bufferViewData(source, viewIndex, accessorName + usedAs);
   if (stride < elementBytes)
     source.fail(viewName, "byteStride " + std::to_string(stride) + " is smaller than the " +
                               std::to_string(elementBytes) + "-byte elements of " + accessorName + usedAs);
   // The last byte needed is offset + stride·(count − 1) + elementBytes, compared without overflow.
-  const size_t available = view.byteLength;
+  const size_t available = view.size;
   const bool fits = offset <= available && elementBytes <= available - offset &&
                     (count - 1) <= (available - offset - elementBytes) / stride;
   if (!fits)
@@ -84,7 +183,7 @@ const unsigned char* viewBytes(const GltfSource& source, int viewIndex, size_t o
                                   " bytes (stride " + std::to_string(stride) + ", offset " + std::to_string(offset) +
                                   ") are out of range of " + viewName + ", which has " + std::to_string(available) +
                                   " bytes" + usedAs);
-  return model.buffers[size_t(view.buffer)].data.data() + view.byteOffset + offset;
+  return view.bytes + offset;
 }
 
 void checkAccessorKind(const GltfSource& source, const tinygltf::Accessor& accessor, const std::string& name,
@@ -173,10 +272,91 @@ std::vector<uint32_t> triangleCorners(int mode, const std::vector<uint32_t>& v) 
                              std::to_string(vertexCount) + " vertices");
 }
 
+// KHR_draco_mesh_compression: the primitive's Draco stream decoded into its accessors' layouts
+// and kept by the source, where readAccessor finds it. The accessors give count, type and
+// componentType, the stream the values (KHR_draco_mesh_compression, "Overview"); attributes the
+// extension does not name are read from their own buffer views, as are the accessors of a file
+// whose uncompressed fallback is also present.
+void decodeDracoPrimitive(const GltfSource& source, size_t mesh, size_t p, int mode) {
+  const tinygltf::Primitive& primitive = source.model().meshes[mesh].primitives[p];
+  const tinygltf::Value* extension = extensionObject(primitive.extensions, kDracoExtension);
+  if (!extension || source.decoded().dracoPrimitives.count({mesh, p})) return;
+  const tinygltf::Model& model = source.model();
+  const std::string element = source.primitiveName(mesh, p) + ".extensions." + kDracoExtension;
+  if (mode != TINYGLTF_MODE_TRIANGLES)
+    source.fail(element, "mode " + std::to_string(mode) + " with Draco compression; expected TRIANGLES (4)");
+  if (primitive.indices < 0) source.fail(element, "the primitive has no indices accessor; Draco compression needs one");
+  source.checkIndex(primitive.indices, model.accessors.size(), element, "indices accessor");
+  const size_t view = extensionCount(source, *extension, "bufferView", element, true);
+  source.checkIndex(view > size_t(INT32_MAX) ? -1 : int(view), model.bufferViews.size(), element, "bufferView");
+  const ViewData stream = bufferViewData(source, int(view), element);
+
+  std::vector<DracoAttributeRequest> requests;
+  std::vector<int> accessors;
+  if (extension->Has("attributes") && extension->Get("attributes").IsObject()) {
+    const tinygltf::Value& attributes = extension->Get("attributes");
+    for (const std::string& attribute : attributes.Keys()) {
+      const auto used = primitive.attributes.find(attribute);
+      if (used == primitive.attributes.end()) continue;  // decoded data nobody reads
+      source.checkIndex(used->second, model.accessors.size(), element, attribute + " accessor");
+      const tinygltf::Accessor& accessor = model.accessors[size_t(used->second)];
+      const size_t id = extensionCount(source, attributes, attribute.c_str(), element + ".attributes", true);
+      if (id > UINT32_MAX) source.fail(element + ".attributes", attribute + " id " + std::to_string(id) + " is too large");
+      requests.push_back({uint32_t(id), componentsOf(accessor.type), accessor.componentType});
+      accessors.push_back(used->second);
+    }
+  }
+  DracoPrimitive decoded;
+  const std::string problem = decodeDraco(stream.bytes, stream.size, requests, decoded);
+  if (!problem.empty()) source.fail(element, problem);
+
+  auto& store = source.decoded().accessors;
+  for (size_t r = 0; r < requests.size(); ++r) {
+    const size_t expected = model.accessors[size_t(accessors[r])].count;
+    if (decoded.pointCount != expected)
+      source.fail(element, "the Draco stream has " + std::to_string(decoded.pointCount) + " points; " +
+                               source.accessorName(size_t(accessors[r])) + " declares " + std::to_string(expected));
+    store[size_t(accessors[r])] = std::move(decoded.attributes[r]);
+  }
+  // The faces as the indices accessor's component type.
+  const tinygltf::Accessor& indices = model.accessors[size_t(primitive.indices)];
+  const size_t indexBytes = componentBytes(indices.componentType);
+  if (indices.type != TINYGLTF_TYPE_SCALAR ||
+      std::find(kUnsignedIntegers.begin(), kUnsignedIntegers.end(), indices.componentType) == kUnsignedIntegers.end())
+    source.fail(source.accessorName(size_t(primitive.indices)),
+                "has type " + typeName(indices.type) + " " + componentTypeName(indices.componentType) +
+                    " (indices of " + element + "); expected SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+  if (decoded.corners.size() != indices.count)
+    source.fail(element, "the Draco stream has " + std::to_string(decoded.corners.size() / 3) + " triangles; " +
+                             source.accessorName(size_t(primitive.indices)) + " declares " +
+                             std::to_string(indices.count) + " indices");
+  const uint64_t largest = indexBytes == 1 ? 0xFFu : indexBytes == 2 ? 0xFFFFu : 0xFFFFFFFFu;
+  std::vector<unsigned char> indexData(decoded.corners.size() * indexBytes);
+  for (size_t i = 0; i < decoded.corners.size(); ++i) {
+    const uint32_t corner = decoded.corners[i];
+    if (corner > largest)
+      source.fail(element, "Draco index " + std::to_string(corner) + " does not fit the " +
+                               componentTypeName(indices.componentType) + " indices accessor");
+    if (indexBytes == 1) indexData[i] = uint8_t(corner);
+    else if (indexBytes == 2) { const uint16_t v = uint16_t(corner); std::memcpy(&indexData[i * 2], &v, 2); }
+    else std::memcpy(&indexData[i * 4], &corner, 4);
+  }
+  store[size_t(primitive.indices)] = std::move(indexData);
+  source.decoded().dracoPrimitives.insert({mesh, p});
+}
+
+bool usesExtension(const tinygltf::Model& model, const char* name) {
+  return std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) != model.extensionsUsed.end();
+}
+
 }  // namespace
 
 GltfSource::GltfSource(const tinygltf::Model& model, std::string path, ElementNames names, std::string suffix)
-    : model_(model), path_(std::move(path)), names_(names), suffix_(std::move(suffix)) {}
+    : model_(model),
+      path_(std::move(path)),
+      names_(names),
+      suffix_(std::move(suffix)),
+      decoded_(std::make_shared<Decoded>()) {}
 
 void GltfSource::fail(const std::string& element, const std::string& problem) const {
   throw InputError({path_, 0, 0, element}, problem + suffix_);
@@ -206,6 +386,24 @@ std::string GltfSource::primitiveName(size_t mesh, size_t primitive) const {
   return name + " primitive " + std::to_string(primitive);
 }
 
+void checkRequiredExtensions(const GltfSource& source, const std::vector<std::string>& implemented) {
+  for (const std::string& extension : source.model().extensionsRequired)
+    if (std::find(implemented.begin(), implemented.end(), extension) == implemented.end()) {
+      std::string list;
+      for (const std::string& name : implemented) list += (list.empty() ? "\"" : ", \"") + name + "\"";
+      source.fail("extensionsRequired", "the file requires extension " + extension +
+                                            ", which geri does not implement; geri implements " + list);
+    }
+}
+
+std::vector<std::string> unimplementedExtensions(const tinygltf::Model& model,
+                                                 const std::vector<std::string>& implemented) {
+  std::vector<std::string> missing;
+  for (const std::string& extension : model.extensionsUsed)
+    if (std::find(implemented.begin(), implemented.end(), extension) == implemented.end()) missing.push_back(extension);
+  return missing;
+}
+
 AccessorValues readAccessor(const GltfSource& source, int index, const AccessorUse& use) {
   const tinygltf::Model& model = source.model();
   source.checkIndex(index, model.accessors.size(), use.user, use.role + " accessor");
@@ -221,7 +419,18 @@ AccessorValues readAccessor(const GltfSource& source, int index, const AccessorU
   const size_t component = componentBytes(accessor.componentType);
   const size_t elementBytes = component * size_t(result.components);
 
-  if (accessor.bufferView >= 0) {
+  if (const auto draco = source.decoded().accessors.find(size_t(index)); draco != source.decoded().accessors.end()) {
+    // Decoded by readPrimitive in the accessor's own layout, one element per vertex or index.
+    if (draco->second.size() != accessor.count * elementBytes)
+      source.fail(name, "count " + std::to_string(accessor.count) + " does not match the " +
+                            std::to_string(draco->second.size() / elementBytes) + " elements of its Draco stream" +
+                            usedAs);
+    result.values.assign(accessor.count * size_t(result.components), 0.0);
+    for (size_t e = 0; e < accessor.count; ++e)
+      for (int c = 0; c < result.components; ++c)
+        result.values[e * size_t(result.components) + size_t(c)] = decodeComponent(
+            draco->second.data() + e * elementBytes + size_t(c) * component, accessor.componentType, accessor.normalized);
+  } else if (accessor.bufferView >= 0) {
     source.checkIndex(accessor.bufferView, model.bufferViews.size(), name, "bufferView");
     const size_t viewStride = model.bufferViews[size_t(accessor.bufferView)].byteStride;
     const size_t stride = viewStride != 0 ? viewStride : elementBytes;
@@ -270,11 +479,21 @@ PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p)
   if (!isTriangleMode(mode))
     source.fail(name, "mode " + std::to_string(mode) + " (points or lines) is not read; expected triangles");
 
+  decodeDracoPrimitive(source, mesh, p, mode);
+
   const int positionIndex = attributeAccessor(primitive, "POSITION");
   if (positionIndex < 0) source.fail(name, "has no POSITION attribute");
   const std::vector<int> floats{TINYGLTF_COMPONENT_TYPE_FLOAT};
-  const AccessorValues positions = readAccessor(
-      source, positionIndex, {name, "POSITION", TINYGLTF_TYPE_VEC3, floats, IntegerNormalization::Forbidden, "vertex"});
+  // KHR_mesh_quantization's table ("Extending Mesh Attributes"): integer positions (normalized or
+  // not), normalized signed normals, integer texture coordinates (normalized or not).
+  const bool quantized = usesExtension(source.model(), "KHR_mesh_quantization");
+  const std::vector<int> allIntegers{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+  const AccessorUse positionUse =
+      quantized ? AccessorUse{name, "POSITION", TINYGLTF_TYPE_VEC3, allIntegers, IntegerNormalization::Either, "vertex"}
+                : AccessorUse{name, "POSITION", TINYGLTF_TYPE_VEC3, floats, IntegerNormalization::Forbidden, "vertex"};
+  const AccessorValues positions = readAccessor(source, positionIndex, positionUse);
   PrimitiveGeometry geometry;
   geometry.positions.reserve(positions.count);
   for (size_t v = 0; v < positions.count; ++v)
@@ -286,8 +505,12 @@ PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p)
                             std::to_string(positions.count) + ")");
   };
   if (const int normalIndex = attributeAccessor(primitive, "NORMAL"); normalIndex >= 0) {
-    const AccessorValues normals = readAccessor(
-        source, normalIndex, {name, "NORMAL", TINYGLTF_TYPE_VEC3, floats, IntegerNormalization::Forbidden, "vertex"});
+    const AccessorUse normalUse =
+        quantized ? AccessorUse{name, "NORMAL", TINYGLTF_TYPE_VEC3,
+                                {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+                                IntegerNormalization::Required, "vertex"}
+                  : AccessorUse{name, "NORMAL", TINYGLTF_TYPE_VEC3, floats, IntegerNormalization::Forbidden, "vertex"};
+    const AccessorValues normals = readAccessor(source, normalIndex, normalUse);
     sameCount(normals, "NORMAL");
     geometry.hasNormals = true;
     geometry.normals.reserve(normals.count);
@@ -297,9 +520,11 @@ PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p)
   if (const int uvIndex = attributeAccessor(primitive, "TEXCOORD_0"); uvIndex >= 0) {
     geometry.texcoords = readAccessor(
         source, uvIndex,
-        {name, "TEXCOORD_0", TINYGLTF_TYPE_VEC2,
-         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-         IntegerNormalization::Required, "vertex"});
+        quantized ? AccessorUse{name, "TEXCOORD_0", TINYGLTF_TYPE_VEC2, allIntegers, IntegerNormalization::Either, "vertex"}
+                  : AccessorUse{name, "TEXCOORD_0", TINYGLTF_TYPE_VEC2,
+                                {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                IntegerNormalization::Required, "vertex"});
     sameCount(geometry.texcoords, "TEXCOORD_0");
     geometry.hasTexcoords = true;
   }

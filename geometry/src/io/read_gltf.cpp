@@ -24,10 +24,30 @@ namespace geri::meshio {
 
 namespace {
 
+constexpr const char* kTextureTransform = "KHR_texture_transform";
+
+// KHR_texture_transform on a material's base colour texture, applied to (s, t) in the file's
+// texture space as the extension's matrix T · R · S: gltfpack stores quantized texture
+// coordinates and undoes the quantization with it, so without it the uvs would be wrong.
+struct TextureTransform {
+  bool present = false;
+  double offset[2] = {0, 0}, rotation = 0, scale[2] = {1, 1};
+  int texCoord = 0;
+
+  void apply(double& s, double& t) const {
+    const double x = scale[0] * s, y = scale[1] * t;
+    const double c = std::cos(rotation), n = std::sin(rotation);
+    s = c * x + n * y + offset[0];
+    t = -n * x + c * y + offset[1];
+  }
+};
+
 class GltfFlattener {
  public:
   GltfFlattener(const tinygltf::Model& model, const std::string& path)
       : model_(model), path_(path), source_(model, path, gltf::ElementNames::Words) {}
+
+  const gltf::GltfSource& source() const { return source_; }
 
   PolygonMesh flatten() {
     readMaterials();
@@ -54,7 +74,36 @@ class GltfFlattener {
       if (!isFinite(material.kd) || !isFinite(material.emission))
         failAt("material " + std::to_string(m), "baseColorFactor or emissiveFactor is not finite; expected numbers");
       mesh_.materials.push_back(std::move(material));
+      textureTransforms_.push_back(baseColorTransform(m));
     }
+  }
+
+  TextureTransform baseColorTransform(size_t m) const {
+    TextureTransform transform;
+    const tinygltf::TextureInfo& texture = model_.materials[m].pbrMetallicRoughness.baseColorTexture;
+    const auto it = texture.extensions.find(kTextureTransform);
+    if (it == texture.extensions.end() || !it->second.IsObject()) return transform;
+    const tinygltf::Value& v = it->second;
+    const std::string element = "material " + std::to_string(m) + " baseColorTexture " + kTextureTransform;
+    const auto number = [&](const tinygltf::Value& x, const char* what) {
+      if (!x.IsNumber() || !std::isfinite(x.GetNumberAsDouble()))
+        failAt(element, std::string(what) + " is not a finite number");
+      return x.GetNumberAsDouble();
+    };
+    const auto pair = [&](const char* key, double* out) {
+      if (!v.Has(key)) return;
+      const tinygltf::Value& a = v.Get(key);
+      if (!a.IsArray() || a.ArrayLen() != 2) failAt(element, std::string(key) + " is not an array of 2 numbers");
+      out[0] = number(a.Get(0), key);
+      out[1] = number(a.Get(1), key);
+    };
+    transform.present = true;
+    pair("offset", transform.offset);
+    pair("scale", transform.scale);
+    if (v.Has("rotation")) transform.rotation = number(v.Get("rotation"), "rotation");
+    transform.texCoord = texture.texCoord;
+    if (v.Has("texCoord")) transform.texCoord = int(number(v.Get("texCoord"), "texCoord"));
+    return transform;
   }
 
   std::vector<int> rootNodes() const {
@@ -188,7 +237,14 @@ class GltfFlattener {
       // glTF puts the texture origin at the top left; geri, like OBJ, at the bottom left. The
       // flip is in float, as this reader has always done it (bit for bit the same meshes).
       if (geometry.hasTexcoords) {
-        const Vec2f uv(float(geometry.texcoords.at(v, 0)), float(geometry.texcoords.at(v, 1)));
+        Vec2f uv(float(geometry.texcoords.at(v, 0)), float(geometry.texcoords.at(v, 1)));
+        // Only the set the mesh reads, TEXCOORD_0, is transformed (untransformed files keep their floats).
+        if (primitive.material >= 0 && textureTransforms_[size_t(primitive.material)].present &&
+            textureTransforms_[size_t(primitive.material)].texCoord == 0) {
+          double s = geometry.texcoords.at(v, 0), t = geometry.texcoords.at(v, 1);
+          textureTransforms_[size_t(primitive.material)].apply(s, t);
+          uv = Vec2f(float(s), float(t));
+        }
         uvValues_.push_back(Vec2f(uv.x, 1.0f - uv.y));
       } else {
         uvValues_.push_back(Vec2f(0.0f, 0.0f));
@@ -242,6 +298,7 @@ class GltfFlattener {
   std::vector<Vec3f> normalValues_;
   std::vector<char> vertexHasNormal_;
   std::vector<Vec2f> uvValues_;
+  std::vector<TextureTransform> textureTransforms_;  // per material
   bool anyNormals_ = false;
   bool anyUvs_ = false;
 };
@@ -254,17 +311,16 @@ bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, i
 
 }  // namespace
 
-PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& /*warnings*/) {
+PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& warnings) {
   const std::string problem = gltf::containerProblem(path, binary);
   if (!problem.empty()) fail(path, 0, "", problem);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&ignoreImage, nullptr);
   tinygltf::Model model;
-  std::string errors, warnings;
+  std::string errors, loaderWarnings;
   bool ok = false;
   try {
-    ok = binary ? loader.LoadBinaryFromFile(&model, &errors, &warnings, path)
-                : loader.LoadASCIIFromFile(&model, &errors, &warnings, path);
+    ok = gltf::loadModel(loader, model, errors, loaderWarnings, path, binary);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
@@ -277,14 +333,18 @@ PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& /*w
     fail(path, 0, "", (errors.empty() ? std::string("tinygltf could not load the file") : errors) +
                           (binary ? "; expected a valid glTF 2.0 binary (.glb)" : "; expected valid glTF 2.0 JSON"));
 
-  // These change how vertex data is stored; without them the accessors would be misread.
-  for (const std::string& extension : model.extensionsRequired)
-    if (extension == "KHR_draco_mesh_compression" || extension == "EXT_meshopt_compression" ||
-        extension == "KHR_mesh_quantization")
-      fail(path, 0, "extensionsRequired",
-           "required extension " + extension + " is not supported; expected uncompressed, float vertex data");
-
-  return GltfFlattener(model, path).flatten();
+  // A mesh has no materials beyond their colours, lights or cameras: the vertex-data extensions
+  // are all it implements (and KHR_texture_transform on the base colour texture, for the uvs).
+  std::vector<std::string> implemented = gltf::geometryExtensions();
+  implemented.push_back(kTextureTransform);
+  GltfFlattener flattener(model, path);
+  gltf::checkRequiredExtensions(flattener.source(), implemented);
+  PolygonMesh mesh = flattener.flatten();
+  std::string ignored;
+  for (const std::string& extension : gltf::unimplementedExtensions(model, implemented))
+    ignored += (ignored.empty() ? "extension " : ", extension ") + extension;
+  if (!ignored.empty()) warnings.push_back(path + ": ignored: " + ignored);
+  return mesh;
 }
 
 }  // namespace geri::meshio

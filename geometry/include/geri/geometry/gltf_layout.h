@@ -8,6 +8,11 @@
 #include <cstdint>
 #include <string>
 
+namespace tinygltf {
+class Model;
+class TinyGLTF;
+}  // namespace tinygltf
+
 namespace geri::gltf {
 
 size_t componentBytes(int componentType);            // 0 for an unknown type
@@ -20,6 +25,15 @@ std::string typeName(int type);                      // "VEC3", …
 // chunk headers (JSON first, every chunk inside the declared length); for JSON, text that is
 // not UTF-8 (UTF-16 or UTF-32, which tinygltf would only report as a parse error at 1:1).
 // tinygltf checks less and says less ("Invalid glTF binary."), so the readers ask this first.
+// It also refuses glTF 1.0 by name (a GLB container of version 1, a JSON asset.version of 1.x,
+// or no asset version at all), where tinygltf would report a missing 'asset' or an empty mesh.
 std::string containerProblem(const std::string& path, bool binary);
+
+// Loads the file into `model` as tinygltf::TinyGLTF::LoadASCIIFromFile / LoadBinaryFromFile do
+// (`loader` set up by the caller), except that a meshopt fallback buffer without data
+// (EXT_meshopt_compression, "Fallback buffers": `"fallback": true` and no uri), which tinygltf
+// refuses, is loaded as a buffer with no bytes.
+bool loadModel(tinygltf::TinyGLTF& loader, tinygltf::Model& model, std::string& errors, std::string& warnings,
+               const std::string& path, bool binary);
 
 }  // namespace geri::gltf

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,15 @@ namespace geri::gltf {
 // has ("accessors[2]", "bufferViews[1]", "meshes[0].primitives[1]").
 enum class ElementNames { Words, JsonPaths };
 
+// The extensions of glTF's vertex data this reader implements (KHR_draco_mesh_compression,
+// EXT_meshopt_compression and its KHR_ name, KHR_mesh_quantization): what both readers accept
+// in extensionsRequired, the include adding its material and light extensions to the list.
+const std::vector<std::string>& geometryExtensions();
+
 // A loaded file and where its messages go: every failure is an InputError at (path, element)
 // whose problem ends with `suffix` (the include adds " (included from <scene> at <key>)").
+// It also keeps what was decoded from compressed data (meshopt buffer views, Draco
+// primitives), so that each is decoded once however often it is read.
 class GltfSource {
  public:
   GltfSource(const tinygltf::Model& model, std::string path, ElementNames names, std::string suffix = "");
@@ -44,12 +52,24 @@ class GltfSource {
   std::string bufferName(size_t index) const;
   std::string primitiveName(size_t mesh, size_t primitive) const;
 
+  struct Decoded;  // gltf_primitive.cpp
+  Decoded& decoded() const { return *decoded_; }
+
  private:
   const tinygltf::Model& model_;
   std::string path_;
   ElementNames names_;
   std::string suffix_;
+  std::shared_ptr<Decoded> decoded_;
 };
+
+// Throws, at "extensionsRequired", for the first required extension not in `implemented`:
+// "the file requires extension X, which geri does not implement; geri implements 'A', 'B'".
+// Called before any accessor is read.
+void checkRequiredExtensions(const GltfSource& source, const std::vector<std::string>& implemented);
+// The extensions in extensionsUsed that are not in `implemented`, in file order.
+std::vector<std::string> unimplementedExtensions(const tinygltf::Model& model,
+                                                 const std::vector<std::string>& implemented);
 
 // An accessor's elements, decoded and bounds-checked: count × components numbers, in double
 // precision (normalized integers already mapped to [0, 1] or [−1, 1]).
@@ -76,7 +96,9 @@ struct AccessorUse {
 
 // Reads accessor `index` for `use`: its type and component type checked, every element checked
 // to lie inside its buffer view and buffer (with the view's byteStride), sparse substitutions
-// applied (on zeros when there is no bufferView), every value checked to be finite.
+// applied (on zeros when there is no bufferView), every value checked to be finite. A
+// meshopt-compressed buffer view is read decoded; an accessor of a Draco primitive that
+// readPrimitive has decoded is read from the Draco data.
 AccessorValues readAccessor(const GltfSource& source, int index, const AccessorUse& use);
 
 // A triangle primitive's data in its node's frame, as the file has it.
@@ -101,7 +123,10 @@ bool isTriangleMode(int mode);
 // Reads mesh `mesh`'s primitive `primitive` (a triangle mode): POSITION (float VEC3, required),
 // NORMAL (float VEC3) and TEXCOORD_0 (float, or normalized unsigned byte or short, VEC2), one
 // element per vertex, and the indices (unsigned byte, short or int; none: the vertices in
-// order), each below the vertex count.
+// order), each below the vertex count. With KHR_mesh_quantization in extensionsUsed, POSITION,
+// NORMAL and TEXCOORD_0 may also be the integer types that extension allows. A primitive with
+// KHR_draco_mesh_compression is decoded from its Draco stream first (its accessors give the
+// layout, the stream the values).
 PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t primitive);
 
 }  // namespace geri::gltf
