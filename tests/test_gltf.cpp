@@ -346,9 +346,9 @@ TEST_SUITE("gltf") {
 
     // A required extension geri does not implement.
     std::string draco = full;
-    draco.replace(draco.find("\"scene\""), 0, R"("extensionsRequired": ["KHR_draco_mesh_compression"], )");
+    draco.replace(draco.find("\"scene\""), 0, R"("extensionsRequired": ["EXT_unknown_to_geri"], )");
     const std::string dracoError = includeError(dir.write("draco.gltf", draco));
-    CHECK(dracoError.find("extensionsRequired: the file requires extension KHR_draco_mesh_compression") !=
+    CHECK(dracoError.find("extensionsRequired: the file requires extension EXT_unknown_to_geri") !=
           std::string::npos);
   }
 

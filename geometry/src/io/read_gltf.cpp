@@ -37,8 +37,8 @@ struct TextureTransform {
   void apply(double& s, double& t) const {
     const double x = scale[0] * s, y = scale[1] * t;
     const double c = std::cos(rotation), n = std::sin(rotation);
-    s = c * x + n * y + offset[0];
-    t = -n * x + c * y + offset[1];
+    s = c * x - n * y + offset[0];  // the extension's GLSL rotation matrix, columns (cos, sin), (−sin, cos)
+    t = n * x + c * y + offset[1];
   }
 };
 
