@@ -75,6 +75,13 @@ double decodeComponent(const unsigned char* p, int componentType, bool normalize
   return 0;
 }
 
+// How messages name an extension object of an element: "bufferViews[2].extensions.X" or
+// "buffer view 2 (X)".
+std::string extensionElement(const GltfSource& source, const std::string& element, const char* name) {
+  return source.names() == ElementNames::JsonPaths ? element + ".extensions." + name
+                                                   : element + " (" + name + ")";
+}
+
 const tinygltf::Value* extensionObject(const tinygltf::ExtensionMap& extensions, const char* name) {
   const auto it = extensions.find(name);
   return it == extensions.end() || !it->second.IsObject() ? nullptr : &it->second;
@@ -138,7 +145,7 @@ ViewData bufferViewData(const GltfSource& source, int viewIndex, const std::stri
     auto& decodedViews = source.decoded().views;
     auto it = decodedViews.find(size_t(viewIndex));
     if (it == decodedViews.end()) {
-      const std::string element = viewName + ".extensions." + name;
+      const std::string element = extensionElement(source, viewName, name);
       const size_t buffer = extensionCount(source, *extension, "buffer", element, true);
       if (buffer > size_t(INT32_MAX)) source.fail(element, "buffer " + std::to_string(buffer) + " does not exist");
       const ViewData compressed =
@@ -282,7 +289,7 @@ void decodeDracoPrimitive(const GltfSource& source, size_t mesh, size_t p, int m
   const tinygltf::Value* extension = extensionObject(primitive.extensions, kDracoExtension);
   if (!extension || source.decoded().dracoPrimitives.count({mesh, p})) return;
   const tinygltf::Model& model = source.model();
-  const std::string element = source.primitiveName(mesh, p) + ".extensions." + kDracoExtension;
+  const std::string element = extensionElement(source, source.primitiveName(mesh, p), kDracoExtension);
   if (mode != TINYGLTF_MODE_TRIANGLES)
     source.fail(element, "mode " + std::to_string(mode) + " with Draco compression; expected TRIANGLES (4)");
   if (primitive.indices < 0) source.fail(element, "the primitive has no indices accessor; Draco compression needs one");
