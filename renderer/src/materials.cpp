@@ -20,6 +20,14 @@ inline void copyShadingTerms(const Material& from, Material& to) {
   to.opacity = from.opacity;
 }
 
+// Vertex colours multiply kd and ka, after their textures (as glTF's base colour is factor ×
+// texture × COLOR_0). False-colour materials show their attribute and ignore them.
+inline void applyVertexColor(const SurfaceHit& hit, Material& terms) {
+  if (!hit.hasColor) return;
+  terms.kd = terms.kd * hit.color;
+  terms.ka = terms.ka * hit.color;
+}
+
 }  // namespace
 
 SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Material>& materials,
@@ -43,8 +51,17 @@ SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Materia
 const Material& SurfaceMaterials::at(SurfaceHit& hit, Material& scratch) const {
   const Material& material = materials_[size_t(hit.material)];
   const VertexAttribute* shown = visualized_[size_t(hit.objectIndex)][size_t(hit.material)];
-  if (!shown && !material.textured()) return material;
-  if (!shown) return texturedAt(hit, material, scratch);
+  if (!shown && !material.textured()) {
+    if (!hit.hasColor) return material;
+    copyShadingTerms(material, scratch);
+    applyVertexColor(hit, scratch);
+    return scratch;
+  }
+  if (!shown) {
+    texturedAt(hit, material, scratch);  // writes the terms into scratch
+    applyVertexColor(hit, scratch);
+    return scratch;
+  }
   const Visualization& vis = material.visualize;
   const float value = interpolate(*shown, hit.triangle, hit.u, hit.v, 0);
   copyShadingTerms(material, scratch);

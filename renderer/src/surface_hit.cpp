@@ -65,6 +65,10 @@ SurfaceHit surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origi
     hit.triangle = tri;
     hit.u = u;
     hit.v = v;
+    if (!mesh.colors.empty()) {
+      hit.hasColor = true;
+      hit.color = w * mesh.colors[tri[0]] + u * mesh.colors[tri[1]] + v * mesh.colors[tri[2]];
+    }
     if (!mesh.uvs.empty()) {
       const Vec2f& t0 = mesh.uvs[tri[0]];
       const Vec2f& t1 = mesh.uvs[tri[1]];

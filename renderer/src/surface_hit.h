@@ -31,6 +31,8 @@ struct SurfaceHit {
   bool frontFace = true;  // the ray arrived from the side the surface faces (outside a closed object)
   bool hasUv = false;     // texture coordinates: meshes with UVs, spheres
   Vec2f uv{0, 0};
+  bool hasColor = false;  // meshes with vertex colours: kd and ka are multiplied by `color`
+  Vec3f color{1, 1, 1};   // linear RGB, interpolated over the triangle
   Vec3f dpdu{0, 0, 0}, dpdv{0, 0, 0};  // the surface's derivatives by u and v (zero if degenerate)
   std::optional<Transform> worldFromObject;  // a moving object's placement at the ray's time
 };

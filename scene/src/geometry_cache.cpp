@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 // Bump when the entry layout changes, or when an op's output changes for the same input and
 // parameters (a fixed bug, a new attribute): every older entry then misses.
 // 2: point-cloud inputs, reconstruct, reports' point counts; 3: ops keyed from their options'
-// declarations (names and keys hashed with the values).
-constexpr uint32_t kFormatVersion = 3;
+// declarations (names and keys hashed with the values); 4: vertex colours.
+constexpr uint32_t kFormatVersion = 4;
 constexpr char kMagic[8] = {'G', 'E', 'R', 'I', 'G', 'E', 'O', 'C'};
 constexpr uint32_t kByteOrderMark = 0x01020304;
 // magic, version, byte-order mark, key, payload size, checksum
@@ -104,6 +104,7 @@ void mesh(Sink& s, const PolygonMesh& m) {
   s.array(m.faceIndices);
   corner(s, m.normals);
   corner(s, m.uvs);
+  corner(s, m.colors);
   s.array(m.faceMaterials);
   s.value(uint64_t(m.materials.size()));
   for (const MeshMaterial& mm : m.materials) {
@@ -255,6 +256,7 @@ PolygonMesh readMesh(Source& in) {
   m.faceIndices = in.array<uint32_t>();
   readCorner(in, m.normals);
   readCorner(in, m.uvs);
+  readCorner(in, m.colors);
   m.faceMaterials = in.array<int32_t>();
   const uint64_t materials = in.count(4);
   for (uint64_t i = 0; i < materials; ++i) {
@@ -286,6 +288,7 @@ PolygonMesh readMesh(Source& in) {
   for (uint32_t v : m.faceIndices) check(v < m.positions.size(), "a vertex index");
   checkCorner(m.normals, m, "normals");
   checkCorner(m.uvs, m, "UVs");
+  checkCorner(m.colors, m, "colours");
   check(m.faceMaterials.empty() || m.faceMaterials.size() == m.faceCount(), "face materials");
   for (int32_t f : m.faceMaterials) check(f >= -1 && f < int64_t(m.materials.size()), "a face material");
   return m;

@@ -141,7 +141,7 @@ class GltfImporter {
 
   // The primitive as a polygon mesh in its node's space: positions, normals, uvs (v flipped:
   // glTF's t runs down the image, geri's v up; in double precision, as includes always have),
-  // triangles.
+  // COLOR_0, triangles.
   static PolygonMesh primitiveMesh(const gltf::PrimitiveGeometry& geometry) {
     PolygonMesh mesh;
     mesh.positions = geometry.positions;
@@ -149,6 +149,7 @@ class GltfImporter {
     if (geometry.hasTexcoords)
       for (size_t v = 0; v < geometry.texcoords.count; ++v)
         mesh.uvs.values.push_back(Vec2f{float(geometry.texcoords.at(v, 0)), float(1.0 - geometry.texcoords.at(v, 1))});
+    if (geometry.hasColors) mesh.colors.values = geometry.colors;  // linear, as COLOR_0 is
     mesh.faceIndices = geometry.corners;
     mesh.faceSizes.assign(mesh.faceIndices.size() / 3, 3);
     return mesh;
@@ -167,7 +168,9 @@ class GltfImporter {
       return nullptr;
     }
     if (!primitive.targets.empty()) file_.ignored.add("morph targets", "primitive");
-    const PolygonMesh raw = primitiveMesh(gltf::readPrimitive(file_.source, meshIndex, p));
+    const gltf::PrimitiveGeometry geometry = gltf::readPrimitive(file_.source, meshIndex, p);
+    if (geometry.colorAlphaDropped) file_.ignored.add("COLOR_0 alpha", "primitive");
+    const PolygonMesh raw = primitiveMesh(geometry);
     MeshValidation validation;
     PolygonMesh prepared;
     try {

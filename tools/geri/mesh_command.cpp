@@ -59,6 +59,8 @@ int runInfo(const MeshInfoArguments& args) {
   out["bounds"] = {{"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}};
   out["normals"] = mesh.normals.empty() ? "none" : (mesh.normals.perCorner() ? "per corner" : "per vertex");
   out["uvs"] = mesh.uvs.empty() ? "none" : (mesh.uvs.perCorner() ? "per corner" : "per vertex");
+  // Only for meshes that have them, so the report of every other mesh reads as it always has.
+  if (!mesh.colors.empty()) out["colors"] = mesh.colors.perCorner() ? "per corner" : "per vertex";
   out["materials"] = mesh.materials.size();
   out["validation"] = {{"degenerate_faces", v.degenerateFaces},     {"isolated_vertices", v.isolatedVertices},
                        {"non_manifold_edges", v.nonManifoldEdges},  {"non_manifold_vertices", v.nonManifoldVertices},
@@ -86,8 +88,9 @@ int runInfo(const MeshInfoArguments& args) {
   std::printf("%s\n  %zu vertices, %zu faces (%zu triangles, %zu quads, %zu larger polygons)\n", args.input.c_str(),
               mesh.positions.size(), mesh.faceCount(), triangles, quads, polygons);
   std::printf("  bounds [%g, %g, %g] .. [%g, %g, %g]\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
-  std::printf("  normals %s, uvs %s, %zu materials\n", out["normals"].get<std::string>().c_str(),
-              out["uvs"].get<std::string>().c_str(), mesh.materials.size());
+  const std::string colors = mesh.colors.empty() ? "" : ", colours " + out["colors"].get<std::string>();
+  std::printf("  normals %s, uvs %s%s, %zu materials\n", out["normals"].get<std::string>().c_str(),
+              out["uvs"].get<std::string>().c_str(), colors.c_str(), mesh.materials.size());
   std::printf("  validation: %s\n", v.summary().empty() ? "no defects" : v.summary().c_str());
   std::printf("  %zu boundary edges in %zu loops, %s\n", v.boundaryEdges, v.boundaryLoops,
               v.orientable ? "orientable" : "not orientable");

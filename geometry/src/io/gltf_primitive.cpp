@@ -303,6 +303,22 @@ PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p)
     sameCount(geometry.texcoords, "TEXCOORD_0");
     geometry.hasTexcoords = true;
   }
+  if (const int colorIndex = attributeAccessor(primitive, "COLOR_0"); colorIndex >= 0) {
+    // COLOR_0 is VEC3 or VEC4 (glTF 2.0, 3.7.2.1); the accessor's own type picks which is checked.
+    const auto& accessors = source.model().accessors;
+    const bool rgba = size_t(colorIndex) < accessors.size() && accessors[size_t(colorIndex)].type == TINYGLTF_TYPE_VEC4;
+    const AccessorValues colors = readAccessor(
+        source, colorIndex,
+        {name, "COLOR_0", rgba ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3,
+         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+         IntegerNormalization::Required, "vertex"});
+    sameCount(colors, "COLOR_0");
+    geometry.hasColors = true;
+    geometry.colorAlphaDropped = rgba;
+    geometry.colors.reserve(colors.count);
+    for (size_t v = 0; v < colors.count; ++v)
+      geometry.colors.push_back(Vec3f(float(colors.at(v, 0)), float(colors.at(v, 1)), float(colors.at(v, 2))));
+  }
 
   std::vector<uint32_t> vertices;
   if (primitive.indices < 0) {

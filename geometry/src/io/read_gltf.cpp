@@ -35,6 +35,8 @@ class GltfFlattener {
     finishAttributes();
     return std::move(mesh_);
   }
+  // Whether a COLOR_0 had an alpha component, which geri does not use.
+  bool colorAlphaDropped() const { return colorAlphaDropped_; }
 
  private:
   [[noreturn]] void failAt(const std::string& element, const std::string& problem) const {
@@ -193,9 +195,12 @@ class GltfFlattener {
       } else {
         uvValues_.push_back(Vec2f(0.0f, 0.0f));
       }
+      colorValues_.push_back(geometry.hasColors ? geometry.colors[v] : Vec3f(1.0f));
     }
     anyNormals_ |= useNormals;
     anyUvs_ |= geometry.hasTexcoords;
+    anyColors_ |= geometry.hasColors;
+    colorAlphaDropped_ |= geometry.colorAlphaDropped;
 
     // glTF's winding is counter-clockwise in the node's frame; a mirroring transform turns it
     // clockwise in the world, so the triangle is reversed to keep its front face outward.
@@ -212,7 +217,8 @@ class GltfFlattener {
   }
 
   // Normals and uvs are per vertex. Primitives that lack them (while others have them) get
-  // area-weighted normals from their own triangles and zero uvs, so the merged mesh stays uniform.
+  // area-weighted normals from their own triangles and zero uvs, so the merged mesh stays uniform;
+  // those without COLOR_0 get white, the colour glTF gives them (glTF 2.0, 3.7.2.1).
   void finishAttributes() {
     if (anyNormals_) {
       for (size_t corner = 0; corner + 2 < mesh_.faceIndices.size(); corner += 3) {
@@ -232,6 +238,7 @@ class GltfFlattener {
       mesh_.normals.values = std::move(normalValues_);
     }
     if (anyUvs_) mesh_.uvs.values = std::move(uvValues_);
+    if (anyColors_) mesh_.colors.values = std::move(colorValues_);
   }
 
   const tinygltf::Model& model_;
@@ -242,8 +249,11 @@ class GltfFlattener {
   std::vector<Vec3f> normalValues_;
   std::vector<char> vertexHasNormal_;
   std::vector<Vec2f> uvValues_;
+  std::vector<Vec3f> colorValues_;
   bool anyNormals_ = false;
   bool anyUvs_ = false;
+  bool anyColors_ = false;
+  bool colorAlphaDropped_ = false;
 };
 
 // Textures are of no use to the mesh, and decoding them would only cost time and expose the
@@ -254,7 +264,7 @@ bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, i
 
 }  // namespace
 
-PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& /*warnings*/) {
+PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& meshWarnings) {
   const std::string problem = gltf::containerProblem(path, binary);
   if (!problem.empty()) fail(path, 0, "", problem);
   tinygltf::TinyGLTF loader;
@@ -284,7 +294,11 @@ PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& /*w
       fail(path, 0, "extensionsRequired",
            "required extension " + extension + " is not supported; expected uncompressed, float vertex data");
 
-  return GltfFlattener(model, path).flatten();
+  GltfFlattener flattener(model, path);
+  PolygonMesh mesh = flattener.flatten();
+  if (flattener.colorAlphaDropped())
+    meshWarnings.push_back(path + ": COLOR_0 alpha is ignored; vertex colours are read as RGB");
+  return mesh;
 }
 
 }  // namespace geri::meshio

@@ -1,9 +1,11 @@
 // PLY (Stanford polygon format), ASCII and both binary byte orders, parsed from memory (Debian
 // packages no PLY library). The header becomes element/property descriptions; one templated
 // walker then reads the body through a binary or an ASCII value source, keeping vertex x y z
-// (+ normals, uvs) and the face index lists and stepping over everything else. Binary files in
+// (+ normals, uvs, colours) and the face index lists and stepping over everything else. Binary files in
 // the usual layouts take shortcuts that skip the per-property dispatch.
 #include "readers.h"
+
+#include "geri/core/srgb.h"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +80,9 @@ const char* integerTypeRange(PlyType type) {
 }
 
 // What the reader does with a property's values.
-enum class Role : uint8_t { Skip, X, Y, Z, NormalX, NormalY, NormalZ, U, V, FaceIndices };
+enum class Role : uint8_t { Skip, X, Y, Z, NormalX, NormalY, NormalZ, U, V, Red, Green, Blue, FaceIndices };
+// Vertex values a record fills, one slot per role from X to Blue.
+constexpr int kVertexSlots = int(Role::Blue) - int(Role::X) + 1;
 
 struct PlyProperty {
   std::string name;
@@ -214,7 +218,17 @@ struct Layout {
   int faceElement = -1;
   bool hasNormals = false;
   bool hasUvs = false;
+  bool hasColors = false;
+  float colorScale = 1.0f;          // 1/255 for uchar colours, 1/65535 for ushort, 1 for float
+  std::string ignoredColorProperty;  // a colour property not read (alpha, or an odd type), for the warning
 };
+
+// PLY colours are display (sRGB) values by convention (scanners, MeshLab, Blender write 8-bit
+// sRGB); geri's vertex colours are linear, so each channel is decoded (float ones clamped to [0, 1]).
+Vec3f linearColor(const float* rgb, float scale) {
+  const auto linear = [scale](float c) { return linearFromSrgb(std::clamp(c * scale, 0.0f, 1.0f)); };
+  return Vec3f(linear(rgb[0]), linear(rgb[1]), linear(rgb[2]));
+}
 
 // Which element and record a value belongs to, to name it when something is wrong. The string
 // is only built on failure: the readers go through millions of records.
@@ -288,11 +302,11 @@ class BinarySource {
       int slot;
       const std::string* name;
     };
-    Field fields[8];
+    Field fields[kVertexSlots];
     int fieldCount = 0;
     size_t stride = 0;
     for (const auto& property : element.properties) {
-      if (property.role != Role::Skip && fieldCount < 8)
+      if (property.role != Role::Skip && fieldCount < kVertexSlots)
         fields[fieldCount++] = {stride, property.valueType, int(property.role) - int(Role::X), &property.name};
       stride += byteSize(property.valueType);
     }
@@ -304,7 +318,7 @@ class BinarySource {
     }
     for (unsigned long long r = 0; r < element.count; ++r) {
       const unsigned char* bytes = p_ + r * stride;
-      float attributes[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // x y z nx ny nz u v
+      float attributes[kVertexSlots] = {};  // x y z nx ny nz u v red green blue
       for (int i = 0; i < fieldCount; ++i) {
         const float v = float(decode(bytes + fields[i].offset, fields[i].type));
         if (!std::isfinite(v)) {
@@ -317,6 +331,7 @@ class BinarySource {
       mesh.positions.emplace_back(attributes[0], attributes[1], attributes[2]);
       if (layout.hasNormals) mesh.normals.values.emplace_back(attributes[3], attributes[4], attributes[5]);
       if (layout.hasUvs) mesh.uvs.values.emplace_back(attributes[6], attributes[7]);
+      if (layout.hasColors) mesh.colors.values.push_back(linearColor(attributes + 8, layout.colorScale));
     }
     p_ += element.count * stride;
     return true;
@@ -526,6 +541,28 @@ Layout assignRoles(PlyHeader& header, const std::string& path, bool withFaces) {
       break;
     }
   }
+  // Colours: red green blue (diffuse_red … in older Stanford files), all three of one type.
+  static const char* const kColorNames[][3] = {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}};
+  for (const auto& names : kColorNames) {
+    PlyProperty* rgb[3] = {findScalar(vertices, names[0]), findScalar(vertices, names[1]), findScalar(vertices, names[2])};
+    if (!rgb[0] || !rgb[1] || !rgb[2]) continue;
+    const PlyType type = rgb[0]->valueType;
+    const bool sameType = rgb[1]->valueType == type && rgb[2]->valueType == type;
+    const bool known = type == PlyType::UInt8 || type == PlyType::UInt16 || !isInteger(type);
+    if (!sameType || !known) {
+      layout.ignoredColorProperty = names[0];
+      break;
+    }
+    rgb[0]->role = Role::Red;
+    rgb[1]->role = Role::Green;
+    rgb[2]->role = Role::Blue;
+    layout.hasColors = true;
+    layout.colorScale = type == PlyType::UInt8 ? 1.0f / 255.0f : type == PlyType::UInt16 ? 1.0f / 65535.0f : 1.0f;
+    break;
+  }
+  if (layout.hasColors && layout.ignoredColorProperty.empty())
+    for (const char* alpha : {"alpha", "diffuse_alpha"})
+      if (findScalar(vertices, alpha)) layout.ignoredColorProperty = alpha;
 
   if (!withFaces) return layout;
   if (layout.faceElement < 0)
@@ -574,6 +611,7 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
   reserveForFilling(mesh.positions, size_t(vertexCount));
   if (layout.hasNormals) reserveForFilling(mesh.normals.values, size_t(vertexCount));
   if (layout.hasUvs) reserveForFilling(mesh.uvs.values, size_t(vertexCount));
+  if (layout.hasColors) reserveForFilling(mesh.colors.values, size_t(vertexCount));
   const unsigned long long faceCount =
       layout.faceElement < 0 ? 0 : header.elements[size_t(layout.faceElement)].count;
   reserveForFilling(mesh.faceSizes, size_t(faceCount));
@@ -593,7 +631,7 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
     RecordRef record{element.name.c_str(), 0};
     for (unsigned long long r = 0; r < element.count; ++r) {
       record.index = r;
-      float attributes[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // x y z nx ny nz u v
+      float attributes[kVertexSlots] = {};  // x y z nx ny nz u v red green blue
       for (const PlyProperty& property : element.properties) {
         if (!property.isList) {
           if (property.role == Role::Skip) {
@@ -628,6 +666,7 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
         mesh.positions.emplace_back(attributes[0], attributes[1], attributes[2]);
         if (layout.hasNormals) mesh.normals.values.emplace_back(attributes[3], attributes[4], attributes[5]);
         if (layout.hasUvs) mesh.uvs.values.emplace_back(attributes[6], attributes[7]);
+        if (layout.hasColors) mesh.colors.values.push_back(linearColor(attributes + 8, layout.colorScale));
       }
     }
   }
@@ -637,7 +676,7 @@ void readBody(Source& source, const PlyHeader& header, const Layout& layout, Pol
 
 namespace {
 
-PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
+PolygonMesh readPlyFile(const std::string& path, bool withFaces, MeshReadWarnings& warnings) {
   const FileBytes file(path);
   const std::string_view text = file.view();
   PlyHeader header = parseHeader(text, path);
@@ -652,15 +691,21 @@ PolygonMesh readPlyFile(const std::string& path, bool withFaces) {
     BinarySource source(text, header.bodyOffset, header.format == PlyFormat::BinaryLittleEndian, path);
     readBody(source, header, layout, mesh);
   }
+  if (!layout.ignoredColorProperty.empty())
+    warnings.push_back(path + ": vertex property '" + layout.ignoredColorProperty +
+                       (layout.hasColors ? "' is ignored; vertex colours are read as RGB"
+                                         : "' and its fellow colour channels are ignored; expected red, green and "
+                                           "blue all uchar, all ushort or all float"));
   return mesh;
 }
 
 }  // namespace
 
-PolygonMesh readPly(const std::string& path, MeshReadWarnings& /*warnings*/) { return readPlyFile(path, true); }
+PolygonMesh readPly(const std::string& path, MeshReadWarnings& warnings) { return readPlyFile(path, true, warnings); }
 
 PointCloud readPlyPoints(const std::string& path) {
-  PolygonMesh vertices = readPlyFile(path, false);
+  MeshReadWarnings dropped;  // point clouds have no warnings channel
+  PolygonMesh vertices = readPlyFile(path, false, dropped);
   PointCloud cloud;
   cloud.positions = std::move(vertices.positions);
   cloud.normals = std::move(vertices.normals.values);

@@ -6,6 +6,7 @@
 #include "geri/geometry/mesh_write.h"
 
 #include "geri/core/error.h"
+#include "geri/core/srgb.h"
 #include "geri/geometry/mesh_ops.h"
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fcntl.h>
@@ -87,14 +89,15 @@ inline char* putFloat(char* p, float v) { return std::to_chars(p, p + kMaxFloatC
 inline char* putUInt(char* p, uint64_t v) { return std::to_chars(p, p + 20, v).ptr; }
 
 // Which attribute value each output vertex carries, for formats (PLY) that only have per-vertex
-// attributes: identical to the mesh's vertices unless normals or UVs are per corner, in which
-// case a vertex is split into one output vertex per distinct (normal, uv) combination of its
-// corners.
+// attributes: identical to the mesh's vertices unless normals, UVs or colours are per corner, in
+// which case a vertex is split into one output vertex per distinct (normal, uv, colour)
+// combination of its corners.
 struct VertexLayout {
   bool split = false;
   std::vector<uint32_t> position;  // per output vertex: source vertex (split only)
   std::vector<uint32_t> normal;    // per output vertex: index into normals.values (split only)
   std::vector<uint32_t> uv;        // per output vertex: index into uvs.values (split only)
+  std::vector<uint32_t> color;     // per output vertex: index into colors.values (split only)
   std::vector<uint32_t> cornerVertex;  // per corner: output vertex (split only)
 
   size_t count(const PolygonMesh& mesh) const { return split ? position.size() : mesh.positions.size(); }
@@ -102,7 +105,7 @@ struct VertexLayout {
 
 VertexLayout splitVerticesByCorner(const PolygonMesh& mesh) {
   VertexLayout layout;
-  if (!mesh.normals.perCorner() && !mesh.uvs.perCorner()) return layout;
+  if (!mesh.normals.perCorner() && !mesh.uvs.perCorner() && !mesh.colors.perCorner()) return layout;
   layout.split = true;
   const size_t vertexCount = mesh.positions.size();
   const size_t cornerCount = mesh.faceIndices.size();
@@ -114,6 +117,11 @@ VertexLayout splitVerticesByCorner(const PolygonMesh& mesh) {
   const auto uvOf = [&](size_t c) -> uint32_t {
     if (!hasUvs) return 0;
     return mesh.uvs.perCorner() ? mesh.uvs.indices[c] : mesh.faceIndices[c];
+  };
+  const bool hasColors = !mesh.colors.empty();
+  const auto colorOf = [&](size_t c) -> uint32_t {
+    if (!hasColors) return 0;
+    return mesh.colors.perCorner() ? mesh.colors.indices[c] : mesh.faceIndices[c];
   };
 
   // The corners grouped by vertex (a counting sort), so each vertex's distinct attribute
@@ -131,7 +139,8 @@ VertexLayout splitVerticesByCorner(const PolygonMesh& mesh) {
   layout.position.reserve(vertexCount);
   layout.normal.reserve(vertexCount);
   layout.uv.reserve(vertexCount);
-  const auto key = [&](uint32_t c) { return (uint64_t(normalOf(c)) << 32) | uvOf(c); };
+  if (hasColors) layout.color.reserve(vertexCount);
+  const auto key = [&](uint32_t c) { return std::make_tuple(normalOf(c), uvOf(c), colorOf(c)); };
   for (size_t v = 0; v < vertexCount; ++v) {
     uint32_t* first = byVertex.data() + start[v];
     uint32_t* last = byVertex.data() + start[v + 1];
@@ -140,17 +149,17 @@ VertexLayout splitVerticesByCorner(const PolygonMesh& mesh) {
       layout.position.push_back(uint32_t(v));
       layout.normal.push_back(mesh.normals.perCorner() ? std::numeric_limits<uint32_t>::max() : uint32_t(v));
       layout.uv.push_back(mesh.uvs.perCorner() ? std::numeric_limits<uint32_t>::max() : uint32_t(v));
+      if (hasColors)
+        layout.color.push_back(mesh.colors.perCorner() ? std::numeric_limits<uint32_t>::max() : uint32_t(v));
       continue;
     }
     std::sort(first, last, [&](uint32_t a, uint32_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
-    uint64_t previous = ~uint64_t(0);
     for (uint32_t* c = first; c != last; ++c) {
-      const uint64_t k = key(*c);
-      if (k != previous) {
+      if (c == first || key(*c) != key(c[-1])) {
         layout.position.push_back(uint32_t(v));
         layout.normal.push_back(normalOf(*c));
         layout.uv.push_back(uvOf(*c));
-        previous = k;
+        if (hasColors) layout.color.push_back(colorOf(*c));
       }
       layout.cornerVertex[*c] = uint32_t(layout.position.size() - 1);
     }
@@ -168,6 +177,15 @@ inline Vec2f uvOfVertex(const PolygonMesh& mesh, const VertexLayout& layout, siz
   if (!layout.split) return mesh.uvs.values[v];
   const uint32_t t = layout.uv[v];
   return t < mesh.uvs.values.size() ? mesh.uvs.values[t] : Vec2f();
+}
+// Linear colours leave as 8-bit sRGB, the convention of PLY readers (mesh.h).
+inline uint8_t srgbByte(float linear) {
+  return uint8_t(std::lround(std::clamp(srgbFromLinear(std::clamp(linear, 0.0f, 1.0f)), 0.0f, 1.0f) * 255.0f));
+}
+inline Vec3f colorOfVertex(const PolygonMesh& mesh, const VertexLayout& layout, size_t v) {
+  if (!layout.split) return mesh.colors.values[v];
+  const uint32_t k = layout.color[v];
+  return k < mesh.colors.values.size() ? mesh.colors.values[k] : Vec3f(1.0f);
 }
 inline uint32_t positionOfVertex(const VertexLayout& layout, size_t v) {
   return layout.split ? layout.position[v] : uint32_t(v);
@@ -187,6 +205,8 @@ void checkExtraScalars(const PolygonMesh& mesh, const ExtraScalars& extras, cons
         failInput(path, element, "name contains white space or a control character; expected a PLY property name");
     for (const char* reserved : kReserved)
       if (name == reserved) failInput(path, element, "name is one of the standard vertex properties; choose another");
+    if (!mesh.colors.empty() && (name == "red" || name == "green" || name == "blue"))
+      failInput(path, element, "name is one of the vertex colour properties; choose another");
     for (size_t j = 0; j < i; ++j)
       if (extras[j].first == name) failInput(path, element, "name is given twice; expected unique names");
     if (!extras[i].second) failInput(path, element, "has no values (null)");
@@ -221,6 +241,7 @@ std::string plyHeader(const PolygonMesh& mesh, size_t vertexCount, const ExtraSc
   h += "property float x\nproperty float y\nproperty float z\n";
   if (!mesh.normals.empty()) h += "property float nx\nproperty float ny\nproperty float nz\n";
   if (!mesh.uvs.empty()) h += "property float u\nproperty float v\n";
+  if (!mesh.colors.empty()) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   for (const auto& extra : extras) h += "property float " + extra.first + "\n";
   h += "element face " + std::to_string(mesh.faceSizes.size()) + "\n";
   h += std::string("property list ") + (wideCounts ? "uint" : "uchar") + (unsignedIndices ? " uint" : " int") +
@@ -234,7 +255,8 @@ void plyBinary(const PolygonMesh& mesh, const VertexLayout& layout, const ExtraS
   out.append(header);
   const size_t vertexCount = layout.count(mesh);
   const bool hasNormals = !mesh.normals.empty(), hasUvs = !mesh.uvs.empty();
-  const size_t vertexBytes = 4 * (3 + (hasNormals ? 3 : 0) + (hasUvs ? 2 : 0) + extras.size());
+  const bool hasColors = !mesh.colors.empty();
+  const size_t vertexBytes = 4 * (3 + (hasNormals ? 3 : 0) + (hasUvs ? 2 : 0) + extras.size()) + (hasColors ? 3 : 0);
   for (size_t v = 0; v < vertexCount; ++v) {
     char* p = out.reserve(vertexBytes);
     const uint32_t source = positionOfVertex(layout, v);
@@ -252,6 +274,10 @@ void plyBinary(const PolygonMesh& mesh, const VertexLayout& layout, const ExtraS
       const Vec2f t = uvOfVertex(mesh, layout, v);
       p = putLittleEndianFloat(p, t.x);
       p = putLittleEndianFloat(p, t.y);
+    }
+    if (hasColors) {
+      const Vec3f c = colorOfVertex(mesh, layout, v);
+      *p++ = char(srgbByte(c.x)), *p++ = char(srgbByte(c.y)), *p++ = char(srgbByte(c.z));
     }
     for (const auto& extra : extras) p = putLittleEndianFloat(p, (*extra.second)[source]);
     out.commit(p);
@@ -271,7 +297,8 @@ void plyAscii(const PolygonMesh& mesh, const VertexLayout& layout, const ExtraSc
   out.append(header);
   const size_t vertexCount = layout.count(mesh);
   const bool hasNormals = !mesh.normals.empty(), hasUvs = !mesh.uvs.empty();
-  const size_t floatsPerVertex = 3 + (hasNormals ? 3 : 0) + (hasUvs ? 2 : 0) + extras.size();
+  const bool hasColors = !mesh.colors.empty();
+  const size_t floatsPerVertex = 3 + (hasNormals ? 3 : 0) + (hasUvs ? 2 : 0) + (hasColors ? 3 : 0) + extras.size();
   for (size_t v = 0; v < vertexCount; ++v) {
     char* p = out.reserve(floatsPerVertex * (kMaxFloatChars + 1));
     const uint32_t source = positionOfVertex(layout, v);
@@ -289,6 +316,12 @@ void plyAscii(const PolygonMesh& mesh, const VertexLayout& layout, const ExtraSc
       const Vec2f t = uvOfVertex(mesh, layout, v);
       *p++ = ' ', p = putFloat(p, t.x);
       *p++ = ' ', p = putFloat(p, t.y);
+    }
+    if (hasColors) {
+      const Vec3f c = colorOfVertex(mesh, layout, v);
+      *p++ = ' ', p = putUInt(p, srgbByte(c.x));
+      *p++ = ' ', p = putUInt(p, srgbByte(c.y));
+      *p++ = ' ', p = putUInt(p, srgbByte(c.z));
     }
     for (const auto& extra : extras) *p++ = ' ', p = putFloat(p, (*extra.second)[source]);
     *p++ = '\n';
@@ -308,12 +341,28 @@ void plyAscii(const PolygonMesh& mesh, const VertexLayout& layout, const ExtraSc
 
 void objText(const PolygonMesh& mesh, OutputFile& out) {
   out.append("# written by geri\n");
-  for (const Vec3f& v : mesh.positions) {
-    char* p = out.reserve(3 * (kMaxFloatChars + 1) + 2);
+  // Colours as `v x y z r g b`, sRGB in [0, 1] (the convention readers expect, mesh.h). OBJ has
+  // no per-corner colours: a vertex takes its first corner's.
+  std::vector<Vec3f> srgb;
+  if (!mesh.colors.empty()) {
+    srgb.assign(mesh.positions.size(), Vec3f(1.0f));
+    if (!mesh.colors.perCorner()) {
+      srgb = mesh.colors.values;
+    } else {
+      for (size_t c = mesh.faceIndices.size(); c-- > 0;) srgb[mesh.faceIndices[c]] = mesh.colors.values[mesh.colors.indices[c]];
+    }
+    for (Vec3f& c : srgb)
+      for (int k = 0; k < 3; ++k) c[k] = std::clamp(srgbFromLinear(std::clamp(c[k], 0.0f, 1.0f)), 0.0f, 1.0f);
+  }
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3f& v = mesh.positions[i];
+    char* p = out.reserve(6 * (kMaxFloatChars + 1) + 2);
     *p++ = 'v';
     *p++ = ' ', p = putFloat(p, v.x);
     *p++ = ' ', p = putFloat(p, v.y);
     *p++ = ' ', p = putFloat(p, v.z);
+    if (!srgb.empty())
+      for (int k = 0; k < 3; ++k) *p++ = ' ', p = putFloat(p, srgb[i][k]);
     *p++ = '\n';
     out.commit(p);
   }

@@ -131,6 +131,7 @@ bool hasRepeatedCorner(const uint32_t* idx, uint32_t n) {
 // It changes neither the face's area nor its distinct vertices, so it is not a repair we count.
 void collapseRepeatedCorners(PolygonMesh& mesh) {
   const bool normalsPerCorner = mesh.normals.perCorner(), uvsPerCorner = mesh.uvs.perCorner();
+  const bool colorsPerCorner = mesh.colors.perCorner();
   size_t read = 0, write = 0;
   for (uint32_t& size : mesh.faceSizes) {
     const size_t begin = read, end = read + size;
@@ -142,6 +143,7 @@ void collapseRepeatedCorners(PolygonMesh& mesh) {
       mesh.faceIndices[write] = v;
       if (normalsPerCorner) mesh.normals.indices[write] = mesh.normals.indices[c];
       if (uvsPerCorner) mesh.uvs.indices[write] = mesh.uvs.indices[c];
+      if (colorsPerCorner) mesh.colors.indices[write] = mesh.colors.indices[c];
       ++write;
     }
     read = end;
@@ -150,6 +152,7 @@ void collapseRepeatedCorners(PolygonMesh& mesh) {
   mesh.faceIndices.resize(write);
   if (normalsPerCorner) mesh.normals.indices.resize(write);
   if (uvsPerCorner) mesh.uvs.indices.resize(write);
+  if (colorsPerCorner) mesh.colors.indices.resize(write);
 }
 
 // Everything validation finds, kept so that fromPolygons can build from it. A "corner edge" c
@@ -569,6 +572,17 @@ HalfEdgeMesh HalfEdgeMesh::fromPolygons(const PolygonMesh& input, const std::str
       uvs[h] = mesh.uvs.values[out.uvsPerVertex_ ? mesh.faceIndices[c] : mesh.uvs.indices[c]];
     }
   }
+  if (!mesh.colors.empty()) {  // as normals: per corner or per vertex, as the input has them
+    if (mesh.colors.perCorner()) {
+      std::vector<Vec3f>& colors = out.cornerVec3["color"];
+      colors.assign(halfEdges, Vec3f(0.0f));
+      for (Index h = 0; h < corners; ++h) colors[h] = mesh.colors.values[mesh.colors.indices[inputCorner(h)]];
+    } else {
+      std::vector<Vec3f>& colors = out.vertexVec3["color"];
+      colors.resize(vertices);
+      for (size_t v = 0; v < vertices; ++v) colors[v] = mesh.colors.values[a.vertexOrigin[v]];
+    }
+  }
   out.faceMaterials = mesh.faceMaterials;
   out.materials = mesh.materials;
   return out;
@@ -594,6 +608,10 @@ PolygonMesh HalfEdgeMesh::toPolygons() const {
     mesh.normals.values = *vertexNormals;
   if (const auto* uvs = findAttribute(cornerVec2, "uv", halfEdgeCount(), "half-edge"))
     mesh.uvs = cornerAttributeFrom(*this, *uvs, cornerHalfEdges, uvsPerVertex_);
+  if (const auto* colors = findAttribute(cornerVec3, "color", halfEdgeCount(), "half-edge"))
+    mesh.colors = cornerAttributeFrom(*this, *colors, cornerHalfEdges, false);
+  else if (const auto* vertexColors = findAttribute(vertexVec3, "color", vertexCount(), "vertex"))
+    mesh.colors.values = *vertexColors;
   if (!faceMaterials.empty() && faceMaterials.size() != faceCount())
     throw RuntimeError("half-edge mesh has " + std::to_string(faceMaterials.size()) + " face materials for " +
                        std::to_string(faceCount()) + " faces");

@@ -94,6 +94,7 @@ void checkMeshIndices(const PolygonMesh& mesh, const std::string& file) {
                        "coordinate is NaN or infinite; expected finite numbers");
   checkAttribute(mesh.normals, mesh, file, "normal");
   checkAttribute(mesh.uvs, mesh, file, "uv");
+  checkAttribute(mesh.colors, mesh, file, "colour");
   if (!mesh.faceMaterials.empty()) {
     if (mesh.faceMaterials.size() != mesh.faceSizes.size())
       throw InputError({file, 0, 0, "materials"}, "face material count differs from the face count");
@@ -139,6 +140,7 @@ size_t removeDegenerateFaces(PolygonMesh& mesh) {
   out.materials = std::move(mesh.materials);
   out.normals.values = std::move(mesh.normals.values);
   out.uvs.values = std::move(mesh.uvs.values);
+  out.colors.values = std::move(mesh.colors.values);
   corner = 0;
   for (size_t f = 0; f < mesh.faceSizes.size(); ++f) {
     const uint32_t n = mesh.faceSizes[f];
@@ -152,6 +154,9 @@ size_t removeDegenerateFaces(PolygonMesh& mesh) {
       if (mesh.uvs.perCorner())
         out.uvs.indices.insert(out.uvs.indices.end(), mesh.uvs.indices.begin() + corner,
                                mesh.uvs.indices.begin() + corner + n);
+      if (mesh.colors.perCorner())
+        out.colors.indices.insert(out.colors.indices.end(), mesh.colors.indices.begin() + corner,
+                                  mesh.colors.indices.begin() + corner + n);
       if (!mesh.faceMaterials.empty()) out.faceMaterials.push_back(mesh.faceMaterials[f]);
     }
     corner += n;
@@ -257,14 +262,17 @@ void triangulatePolygon(const std::vector<Vec3f>& positions, const uint32_t* idx
 }
 
 struct CornerKey {
-  uint32_t position, normal, uv;
-  bool operator==(const CornerKey& o) const { return position == o.position && normal == o.normal && uv == o.uv; }
+  uint32_t position, normal, uv, color;
+  bool operator==(const CornerKey& o) const {
+    return position == o.position && normal == o.normal && uv == o.uv && color == o.color;
+  }
 };
 struct CornerKeyHash {
   size_t operator()(const CornerKey& k) const {
     uint64_t h = k.position * 0x9E3779B97F4A7C15ull;
     h ^= (uint64_t(k.normal) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
     h ^= (uint64_t(k.uv) + 0x85EBCA77C2B2AE63ull + (h << 6) + (h >> 2));
+    h ^= (uint64_t(k.color) + 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2));
     return size_t(h);
   }
 };
@@ -273,9 +281,10 @@ struct CornerKeyHash {
 
 TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
   TriangleMesh out;
-  const bool splitCorners = mesh.normals.perCorner() || mesh.uvs.perCorner();
+  const bool splitCorners = mesh.normals.perCorner() || mesh.uvs.perCorner() || mesh.colors.perCorner();
   const bool hasNormals = !mesh.normals.empty();
   const bool hasUVs = !mesh.uvs.empty();
+  const bool hasColors = !mesh.colors.empty();
 
   // Map each face corner to an output vertex.
   std::vector<uint32_t> cornerVertex(mesh.faceIndices.size());
@@ -284,6 +293,7 @@ TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
     out.positions = mesh.positions;
     if (hasNormals) out.normals = mesh.normals.values;
     if (hasUVs) out.uvs = mesh.uvs.values;
+    if (hasColors) out.colors = mesh.colors.values;
     cornerVertex = mesh.faceIndices;
   } else {
     std::unordered_map<CornerKey, uint32_t, CornerKeyHash> vertexOf;
@@ -292,12 +302,14 @@ TriangleMesh toTriangleMesh(const PolygonMesh& mesh) {
       const uint32_t p = mesh.faceIndices[c];
       const uint32_t n = !hasNormals ? 0 : (mesh.normals.perCorner() ? mesh.normals.indices[c] : p);
       const uint32_t t = !hasUVs ? 0 : (mesh.uvs.perCorner() ? mesh.uvs.indices[c] : p);
-      auto [it, inserted] = vertexOf.try_emplace(CornerKey{p, n, t}, uint32_t(out.positions.size()));
+      const uint32_t k = !hasColors ? 0 : (mesh.colors.perCorner() ? mesh.colors.indices[c] : p);
+      auto [it, inserted] = vertexOf.try_emplace(CornerKey{p, n, t, k}, uint32_t(out.positions.size()));
       if (inserted) {
         out.positions.push_back(mesh.positions[p]);
         sourceVertex.push_back(p);
         if (hasNormals) out.normals.push_back(mesh.normals.values[n]);
         if (hasUVs) out.uvs.push_back(mesh.uvs.values[t]);
+        if (hasColors) out.colors.push_back(mesh.colors.values[k]);
       }
       cornerVertex[c] = it->second;
     }

@@ -307,6 +307,7 @@ class Simplifier {
 
   // Attributes.
   std::vector<Vec3f> vertexNormals_;   // per-vertex input normals, else empty
+  std::vector<Vec3f> vertexColors_;    // per-vertex colours (per-corner ones: a vertex's first corner's), else empty
   std::vector<Vec2f> vertexUvs_;       // per-vertex input UVs, else empty
   std::vector<Vec2f> uvValues_;        // per-corner UV values (welded by value)
   std::vector<uint32_t> cornerUvs_;    // 3 per triangle, into uvValues_, or empty
@@ -350,6 +351,18 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
   const bool perCornerUv = mesh.uvs.perCorner();
   if (!mesh.uvs.empty() && !perCornerUv) vertexUvs_ = mesh.uvs.values;
   if (!mesh.normals.empty() && !mesh.normals.perCorner()) vertexNormals_ = mesh.normals.values;
+  if (!mesh.colors.perCorner()) {
+    vertexColors_ = mesh.colors.values;
+  } else {
+    // Colour seams are not kept: each vertex takes the colour of the first corner that uses it.
+    vertexColors_.assign(vertexCount, Vec3f(1.0f));
+    std::vector<char> seen(vertexCount, 0);
+    for (size_t c = 0; c < mesh.faceIndices.size(); ++c)
+      if (!seen[mesh.faceIndices[c]]) {
+        seen[mesh.faceIndices[c]] = 1;
+        vertexColors_[mesh.faceIndices[c]] = mesh.colors.values[mesh.colors.indices[c]];
+      }
+  }
   materials_ = mesh.materials;
 
   // Triangles; faces with a repeated vertex carry no area and are dropped.
@@ -501,6 +514,7 @@ void Simplifier::reorderForLocality(const Vec3d& lo, const Vec3d& hi) {
   };
   permute(positions_);
   permute(vertexNormals_);
+  permute(vertexColors_);
   permute(vertexUvs_);
   for (auto& t : tris_) t = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
 
@@ -873,6 +887,8 @@ void Simplifier::apply(const Collapse& c) {
   quadrics_[k] += quadrics_[r];
   const float t = float(c.t);
   if (!vertexNormals_.empty()) vertexNormals_[k] = vertexNormals_[r] * (1.0f - t) + vertexNormals_[k] * t;
+  // t lies in [0, 1], so colours stay convex combinations of the input's.
+  if (!vertexColors_.empty()) vertexColors_[k] = vertexColors_[r] * (1.0f - t) + vertexColors_[k] * t;
   if (!vertexUvs_.empty()) {
     const Vec2f a = vertexUvs_[r], b = vertexUvs_[k];
     vertexUvs_[k] = {a.x * (1.0f - t) + b.x * t, a.y * (1.0f - t) + b.y * t};
@@ -1141,6 +1157,7 @@ PolygonMesh Simplifier::output() const {
           out.normals.values.push_back(l > 0 ? n / l : n);
         }
         if (!vertexUvs_.empty()) out.uvs.values.push_back(vertexUvs_[v]);
+        if (!vertexColors_.empty()) out.colors.values.push_back(vertexColors_[v]);
       }
       out.faceIndices.push_back(remap[v]);
       if (!cornerUvs_.empty()) {

@@ -37,7 +37,7 @@
 // Creases (explicit ones, or from SubdivideOptions::creaseAngle, infinitely sharp) and tagged
 // corners are active at level l (0-based) while their sharpness exceeds l, and for good at 10 and
 // above: a fractional sharpness rounds up to whole levels (the scheme has no semi-sharp blend).
-// UVs are interpolated linearly (midpoints) per face corner, so seams stay seams.
+// UVs and vertex colours are interpolated linearly (midpoints) per face corner, so seams stay seams.
 #include "subdivision/subdivide_internal.h"
 
 #include "geri/core/error.h"
@@ -369,11 +369,71 @@ Vec3f faceNormal(const HalfEdgeMesh& mesh, Index f) {
   return len > 0.0f && std::isfinite(len) ? n / len : Vec3f(0.0f);
 }
 
-bool sameUv(const std::vector<Vec2f>& values, uint32_t i, uint32_t j) {
-  return i == j || std::memcmp(&values[i], &values[j], sizeof(Vec2f)) == 0;
+template <class T>
+bool sameValue(const std::vector<T>& values, uint32_t i, uint32_t j) {
+  return i == j || std::memcmp(&values[i], &values[j], sizeof(T)) == 0;
 }
 
 Vec2f midpoint(const Vec2f& a, const Vec2f& b) { return {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)}; }
+Vec3f midpoint(const Vec3f& a, const Vec3f& b) { return 0.5f * (a + b); }
+
+// One level's linear split of a corner attribute (UVs, colours) over the 1-to-4 triangle split.
+struct CornerSplit {
+  const HalfEdgeMesh& mesh;
+  const std::vector<Index>& cornerHalfEdge;  // the half-edge pointing at each face corner
+  const std::vector<Index>& cornerOf;        // the reverse, filled when an attribute is per corner
+  size_t faceCount;
+  Index vertexCount;                          // after the split: old vertices, then one per edge
+  const std::vector<Index>& edgeVertex;
+
+  template <class T>
+  void refine(const CornerAttribute<T>& current, CornerAttribute<T>& out) const {
+    const size_t halfEdgeCount = mesh.halfEdgeCount();
+    if (!current.empty() && !current.perCorner()) {
+      out.values = current.values;
+      out.values.resize(vertexCount);
+      for (Index h = 0; h < halfEdgeCount; ++h)
+        if (mesh.twin(h) > h)
+          out.values[edgeVertex[h]] = midpoint(current.values[mesh.source(h)], current.values[mesh.target(h)]);
+    } else if (current.perCorner()) {
+      const std::vector<uint32_t>& valueOfCorner = current.indices;
+      std::vector<T>& values = out.values;
+      values = current.values;
+      std::vector<uint32_t> sideValue(halfEdgeCount, kNone);
+      // The value indices at the source and target of interior half-edge h, in h's face.
+      const auto ends = [&](Index h, uint32_t& atSource, uint32_t& atTarget) {
+        atSource = valueOfCorner[cornerOf[mesh.next(mesh.next(h))]];
+        atTarget = valueOfCorner[cornerOf[h]];
+      };
+      for (Index h = 0; h < halfEdgeCount; ++h) {
+        const Index tw = mesh.twin(h);
+        if (tw < h && !mesh.isBoundary(tw)) continue;  // done from the twin
+        if (mesh.isBoundary(h)) continue;              // its twin does it
+        uint32_t s0, t0;
+        ends(h, s0, t0);
+        sideValue[h] = uint32_t(values.size());
+        values.push_back(midpoint(values[s0], values[t0]));
+        if (mesh.isBoundary(tw)) continue;
+        uint32_t s1, t1;  // the twin runs the other way: its source is h's target
+        ends(tw, s1, t1);
+        if (sameValue(values, s0, t1) && sameValue(values, t0, s1)) {
+          sideValue[tw] = sideValue[h];
+        } else {
+          sideValue[tw] = uint32_t(values.size());
+          values.push_back(midpoint(values[s1], values[t1]));
+        }
+      }
+      out.indices.resize(12 * faceCount);
+      for (size_t f = 0; f < faceCount; ++f) {
+        const uint32_t* t = valueOfCorner.data() + 3 * f;
+        const uint32_t u01 = sideValue[cornerHalfEdge[3 * f + 1]], u12 = sideValue[cornerHalfEdge[3 * f + 2]],
+                       u20 = sideValue[cornerHalfEdge[3 * f]];
+        const uint32_t children[12] = {t[0], u01, u20, t[1], u12, u01, t[2], u20, u12, u01, u12, u20};
+        std::copy(children, children + 12, out.indices.begin() + 12 * f);
+      }
+    }
+  }
+};
 
 }  // namespace
 
@@ -393,6 +453,7 @@ PolygonMesh subdivideButterfly(const PolygonMesh& input, const SubdivideOptions&
     current.faceSizes = input.faceSizes;
     current.faceIndices = input.faceIndices;
     current.uvs = input.uvs;
+    current.colors = input.colors;
     current.faceMaterials = input.faceMaterials;
     current.materials = input.materials;
   }
@@ -417,7 +478,7 @@ PolygonMesh subdivideButterfly(const PolygonMesh& input, const SubdivideOptions&
                          std::to_string(level));
 
     // Which half-edge points at each face corner, and (for per-corner UVs) the reverse.
-    const bool cornerUvs = current.uvs.perCorner();
+    const bool cornerUvs = current.uvs.perCorner() || current.colors.perCorner();
     std::vector<Index> cornerHalfEdge(3 * faceCount), cornerOf(cornerUvs ? halfEdgeCount : 0, kNone);
     for (Index f = 0; f < faceCount; ++f) {
       const Index* v = current.faceIndices.data() + 3 * f;
@@ -507,52 +568,11 @@ PolygonMesh subdivideButterfly(const PolygonMesh& input, const SubdivideOptions&
       std::copy(children, children + 12, out.faceIndices.begin() + 12 * f);
     }
 
-    // UVs: per vertex they stay per vertex (midpoints per edge); per corner each side of an edge
-    // gets the midpoint of its own corners' values, shared when both sides agree.
-    if (!current.uvs.empty() && !current.uvs.perCorner()) {
-      out.uvs.values = current.uvs.values;
-      out.uvs.values.resize(next);
-      for (Index h = 0; h < halfEdgeCount; ++h)
-        if (mesh.twin(h) > h)
-          out.uvs.values[edgeVertex[h]] =
-              midpoint(current.uvs.values[mesh.source(h)], current.uvs.values[mesh.target(h)]);
-    } else if (cornerUvs) {
-      const std::vector<uint32_t>& uvOfCorner = current.uvs.indices;
-      std::vector<Vec2f>& values = out.uvs.values;
-      values = current.uvs.values;
-      std::vector<uint32_t> sideUv(halfEdgeCount, kNone);
-      // The UV indices at the source and target of interior half-edge h, in h's face.
-      const auto ends = [&](Index h, uint32_t& atSource, uint32_t& atTarget) {
-        atSource = uvOfCorner[cornerOf[mesh.next(mesh.next(h))]];
-        atTarget = uvOfCorner[cornerOf[h]];
-      };
-      for (Index h = 0; h < halfEdgeCount; ++h) {
-        const Index tw = mesh.twin(h);
-        if (tw < h && !mesh.isBoundary(tw)) continue;  // done from the twin
-        if (mesh.isBoundary(h)) continue;              // its twin does it
-        uint32_t s0, t0;
-        ends(h, s0, t0);
-        sideUv[h] = uint32_t(values.size());
-        values.push_back(midpoint(values[s0], values[t0]));
-        if (mesh.isBoundary(tw)) continue;
-        uint32_t s1, t1;  // the twin runs the other way: its source is h's target
-        ends(tw, s1, t1);
-        if (sameUv(values, s0, t1) && sameUv(values, t0, s1)) {
-          sideUv[tw] = sideUv[h];
-        } else {
-          sideUv[tw] = uint32_t(values.size());
-          values.push_back(midpoint(values[s1], values[t1]));
-        }
-      }
-      out.uvs.indices.resize(12 * faceCount);
-      for (size_t f = 0; f < faceCount; ++f) {
-        const uint32_t* t = uvOfCorner.data() + 3 * f;
-        const uint32_t u01 = sideUv[cornerHalfEdge[3 * f + 1]], u12 = sideUv[cornerHalfEdge[3 * f + 2]],
-                       u20 = sideUv[cornerHalfEdge[3 * f]];
-        const uint32_t children[12] = {t[0], u01, u20, t[1], u12, u01, t[2], u20, u12, u01, u12, u20};
-        std::copy(children, children + 12, out.uvs.indices.begin() + 12 * f);
-      }
-    }
+    // UVs and colours: per vertex they stay per vertex (midpoints per edge); per corner each side
+    // of an edge gets the midpoint of its own corners' values, shared when both sides agree.
+    const CornerSplit split{mesh, cornerHalfEdge, cornerOf, faceCount, next, edgeVertex};
+    split.refine(current.uvs, out.uvs);
+    split.refine(current.colors, out.colors);
 
     if (!current.faceMaterials.empty()) {
       out.faceMaterials.resize(4 * faceCount);
@@ -578,9 +598,12 @@ PolygonMesh subdivideButterfly(const PolygonMesh& input, const SubdivideOptions&
     // repaired; the positions and faces are all the half-edge mesh needs.
     current = std::move(out);
     CornerAttribute<Vec2f> uvs = std::move(current.uvs);
+    CornerAttribute<Vec3f> colors = std::move(current.colors);
     current.uvs.clear();
+    current.colors.clear();
     mesh = HalfEdgeMesh::fromPolygons(current, source, &validation);
     current.uvs = std::move(uvs);
+    current.colors = std::move(colors);
     if (validation.repaired())
       throw RuntimeError(source + ": butterfly subdivision produced a mesh that needed repairs at level " +
                          std::to_string(level + 1) + " (" + validation.summary() + ")");

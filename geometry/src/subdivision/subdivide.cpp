@@ -385,6 +385,18 @@ PolygonMesh subdivide(const PolygonMesh& mesh, const SubdivideOptions& options, 
     desc.numFVarChannels = 1;
     desc.fvarChannels = &uvChannel;
   }
+  // Vertex colours per vertex are refined like the positions (a vertex primvar); per-corner ones
+  // (colour seams) are a face-varying channel after the UVs'.
+  const bool hasColors = !mesh.colors.empty(), colorsPerCorner = mesh.colors.perCorner();
+  Far::TopologyDescriptor::FVarChannel fvarChannels[2];
+  const int colorChannel = hasUvs ? 1 : 0;
+  if (colorsPerCorner) {
+    if (hasUvs) fvarChannels[0] = uvChannel;
+    fvarChannels[colorChannel].numValues = int(mesh.colors.values.size());
+    fvarChannels[colorChannel].valueIndices = reinterpret_cast<const Far::Index*>(mesh.colors.indices.data());
+    desc.numFVarChannels = colorChannel + 1;
+    desc.fvarChannels = fvarChannels;
+  }
 
   Sdc::Options sdcOptions;
   sdcOptions.SetVtxBoundaryInterpolation(options.boundary == BoundaryInterpolation::EdgeOnly
@@ -408,24 +420,27 @@ PolygonMesh subdivide(const PolygonMesh& mesh, const SubdivideOptions& options, 
   const Far::PrimvarRefiner primvar(*refiner);
   PolygonMesh out;
   auto vertexCount = [&](int level) { return refiner->GetLevel(level).GetNumVertices(); };
-  if (linearTriangles) {
-    // Child vertices of vertices keep their place, child vertices of edges sit at the midpoints.
-    refineLevels(levels, mesh.positions.data(), out.positions, vertexCount,
-                 [&](int level, const Vec3f* src, Vec3f* dst) {
-                   const Far::TopologyLevel& parent = refiner->GetLevel(level - 1);
-                   for (Far::Index v = 0; v < parent.GetNumVertices(); ++v) dst[parent.GetVertexChildVertex(v)] = src[v];
-                   for (Far::Index e = 0; e < parent.GetNumEdges(); ++e) {
-                     const Far::ConstIndexArray ev = parent.GetEdgeVertices(e);
-                     dst[parent.GetEdgeChildVertex(e)] = 0.5f * (src[ev[0]] + src[ev[1]]);
-                   }
-                 });
-  } else {
-    refineLevels(levels, mesh.positions.data(), out.positions, vertexCount,
-                 [&](int level, const Vec3f* src, Vec3f* dst) {
-                   PrimvarArray<Vec3f> dstArray{dst};
-                   primvar.Interpolate(level, PrimvarArray<const Vec3f>{src}, dstArray);
-                 });
-  }
+  // Positions, and per-vertex colours, as vertex primvars.
+  const auto refineVertexValues = [&](const Vec3f* values, std::vector<Vec3f>& refined) {
+    if (linearTriangles) {
+      // Child vertices of vertices keep their place, child vertices of edges sit at the midpoints.
+      refineLevels(levels, values, refined, vertexCount, [&](int level, const Vec3f* src, Vec3f* dst) {
+        const Far::TopologyLevel& parent = refiner->GetLevel(level - 1);
+        for (Far::Index v = 0; v < parent.GetNumVertices(); ++v) dst[parent.GetVertexChildVertex(v)] = src[v];
+        for (Far::Index e = 0; e < parent.GetNumEdges(); ++e) {
+          const Far::ConstIndexArray ev = parent.GetEdgeVertices(e);
+          dst[parent.GetEdgeChildVertex(e)] = 0.5f * (src[ev[0]] + src[ev[1]]);
+        }
+      });
+    } else {
+      refineLevels(levels, values, refined, vertexCount, [&](int level, const Vec3f* src, Vec3f* dst) {
+        PrimvarArray<Vec3f> dstArray{dst};
+        primvar.Interpolate(level, PrimvarArray<const Vec3f>{src}, dstArray);
+      });
+    }
+  };
+  refineVertexValues(mesh.positions.data(), out.positions);
+  if (hasColors && !colorsPerCorner) refineVertexValues(mesh.colors.values.data(), out.colors.values);
 
   const Far::TopologyLevel& last = refiner->GetLevel(levels);
   const int faceCount = last.GetNumFaces();
@@ -452,6 +467,18 @@ PolygonMesh subdivide(const PolygonMesh& mesh, const SubdivideOptions& options, 
     uint32_t* corner = out.uvs.indices.data();
     for (Far::Index f = 0; f < faceCount; ++f)
       for (Far::Index value : last.GetFaceFVarValues(f, 0)) *corner++ = uint32_t(value);
+  }
+  if (colorsPerCorner) {
+    refineLevels(levels, mesh.colors.values.data(), out.colors.values,
+                 [&](int level) { return refiner->GetLevel(level).GetNumFVarValues(colorChannel); },
+                 [&](int level, const Vec3f* src, Vec3f* dst) {
+                   PrimvarArray<Vec3f> dstArray{dst};
+                   primvar.InterpolateFaceVarying(level, PrimvarArray<const Vec3f>{src}, dstArray, colorChannel);
+                 });
+    out.colors.indices.resize(out.faceIndices.size());
+    uint32_t* corner = out.colors.indices.data();
+    for (Far::Index f = 0; f < faceCount; ++f)
+      for (Far::Index value : last.GetFaceFVarValues(f, colorChannel)) *corner++ = uint32_t(value);
   }
 
   if (!mesh.faceMaterials.empty()) {

@@ -68,6 +68,18 @@ PolygonMesh displace(const PolygonMesh& mesh, const DisplaceOptions& options, co
   const HeightField& field = *options.texture;
   std::vector<Vec3f> positions = mesh.positions;
   std::vector<Vec2f> uvs = mesh.uvs.values;
+  // Vertex colours per vertex (a per-corner one's first corner gives its vertex the colour);
+  // split edges' midpoints get the mean of their ends.
+  std::vector<Vec3f> colors;
+  if (!mesh.colors.perCorner()) {
+    colors = mesh.colors.values;
+  } else {
+    colors.assign(positions.size(), Vec3f(-1.0f));
+    for (size_t c = mesh.faceIndices.size(); c-- > 0;)
+      colors[mesh.faceIndices[c]] = mesh.colors.values[mesh.colors.indices[c]];
+    for (Vec3f& color : colors)
+      if (color.x < 0.0f) color = Vec3f(1.0f);  // a vertex no face uses
+  }
   // Fan the polygons into triangles, keeping each corner's UV index.
   std::vector<Triangle> tris;
   for (size_t f = 0, c = 0; f < mesh.faceCount(); c += mesh.faceSizes[f], ++f) {
@@ -120,6 +132,7 @@ PolygonMesh displace(const PolygonMesh& mesh, const DisplaceOptions& options, co
         const uint32_t a = uint32_t(edge >> 32), b = uint32_t(edge & 0xffffffffu);
         vertex = uint32_t(positions.size());
         positions.push_back(0.5f * (positions[a] + positions[b]));
+        if (!colors.empty()) colors.push_back(0.5f * (colors[a] + colors[b]));
         vertexUv.push_back(UINT32_MAX);
       }
       auto midUv = [&](uint32_t a, uint32_t b) {
@@ -183,6 +196,7 @@ PolygonMesh displace(const PolygonMesh& mesh, const DisplaceOptions& options, co
   out.positions.resize(positions.size());
   for (uint32_t v = 0; v < positions.size(); ++v) out.positions[v] = positions[v] + heightOf(v) * normals[v];
   out.uvs.values = std::move(uvs);
+  out.colors.values = std::move(colors);
   for (const Triangle& t : tris) {
     out.faceSizes.push_back(3);
     for (int k = 0; k < 3; ++k) {

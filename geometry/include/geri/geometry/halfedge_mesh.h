@@ -36,7 +36,7 @@ struct MeshValidation {
 };
 
 // Per-vertex and per-corner (per half-edge, for the half-edge that points at the corner's
-// vertex inside its face) attributes by name: "normal", "uv".
+// vertex inside its face) attributes by name: "normal", "uv", "color".
 // Per-corner arrays have one value per half-edge; boundary half-edges (no corner) hold T{}.
 template <class T>
 using AttributeMap = std::map<std::string, std::vector<T>>;
@@ -61,7 +61,8 @@ class HalfEdgeMesh {
   // normals in vertexVec3 or cornerVec3 as the input has them, UVs always in cornerVec2 (per-vertex
   // UVs are copied to their corners, and toPolygons gives them back per vertex). Faces keep their
   // order; a flipped face keeps its first corner and reverses the others, and its normals are
-  // left as given. Vertices keep their order, minus the isolated ones; split-off copies of
+  // left as given. Vertex colours become "color", in vertexVec3 or cornerVec3 as normals do.
+  // Vertices keep their order, minus the isolated ones; split-off copies of
   // non-manifold vertices come after them.
   static HalfEdgeMesh fromPolygons(const PolygonMesh& mesh, const std::string& source,
                                    MeshValidation* validation = nullptr);
@@ -71,7 +72,7 @@ class HalfEdgeMesh {
 
   // Back to indexed polygons. Per-corner attributes stay per corner (corners of one vertex with
   // equal values share one value); per-vertex ones per vertex. "normal" comes from cornerVec3 if
-  // present, else from vertexVec3; "uv" from cornerVec2. Other attributes have no place there.
+  // present, else from vertexVec3; "color" likewise; "uv" from cornerVec2. Other attributes have no place there.
   PolygonMesh toPolygons() const;
 
   size_t vertexCount() const { return positions_.size(); }

@@ -48,6 +48,12 @@ struct PolygonMesh {
   std::vector<uint32_t> faceIndices;  // the faces' vertex indices, concatenated
   CornerAttribute<Vec3f> normals;
   CornerAttribute<Vec2f> uvs;
+  // Vertex colours, linear RGB, multiplying the material's kd and ka. Readers convert to linear
+  // where the format's convention is sRGB: glTF's COLOR_0 is linear by its spec (read as is);
+  // PLY red/green/blue and OBJ `v x y z r g b` are display colours by convention, so 8-bit and
+  // float values alike are taken as sRGB and decoded (writers encode them back the same way).
+  // An alpha channel (glTF VEC4, PLY alpha) is dropped with a warning.
+  CornerAttribute<Vec3f> colors;
   std::vector<int32_t> faceMaterials;  // empty, or one per face: index into `materials`, -1 for none
   std::vector<MeshMaterial> materials;
   std::vector<VertexAttribute> vertexAttributes;
@@ -61,6 +67,7 @@ struct TriangleMesh {
   std::vector<Vec3f> positions;
   std::vector<Vec3f> normals;  // empty or one per vertex, unit length
   std::vector<Vec2f> uvs;      // empty or one per vertex
+  std::vector<Vec3f> colors;   // empty or one per vertex, linear RGB (PolygonMesh::colors)
   std::vector<uint32_t> triangles;        // 3 indices per triangle
   std::vector<int32_t> triangleMaterials;  // empty or one per triangle (index into the mesh's materials, -1 none)
   std::vector<VertexAttribute> vertexAttributes;  // per (split) vertex, as in PolygonMesh

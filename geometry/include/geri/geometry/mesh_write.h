@@ -17,10 +17,12 @@ struct MeshWriteOptions {
 
 // Writes `mesh` to `path`, choosing the format by its extension (case-insensitive):
 // - .obj: v, vt, vn and f v/vt/vn lines; per-vertex and per-corner attributes both kept as
-//   they are (OBJ indexes attributes per corner). Materials are not written (no MTL).
-// - .ply: vertex x y z, then nx ny nz and u v when the mesh has them, then the mesh's vertex
+//   they are (OBJ indexes attributes per corner); vertex colours as `v x y z r g b`, sRGB in
+//   [0, 1] (per-corner colours: each vertex's first corner's). Materials are not written (no MTL).
+// - .ply: vertex x y z, then nx ny nz, u v and red green blue (uchar, sRGB-encoded) when the
+//   mesh has them, then the mesh's vertex
 //   attributes as `property float <name>` (vectors as <name>_x, <name>_y, <name>_z);
-//   faces as a vertex_indices list. PLY has no per-corner attributes, so when normals or UVs are
+//   faces as a vertex_indices list. PLY has no per-corner attributes, so when normals, UVs or colours are
 //   per corner, vertices are split where corners disagree (as toTriangleMesh() does); polygons
 //   stay polygons.
 // - .off: positions and faces only.
