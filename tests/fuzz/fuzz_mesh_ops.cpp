@@ -5,8 +5,9 @@
 //
 // Input layout: byte 0 gives the vertex count (3 to 34); three bytes per vertex give its
 // coordinates on a coarse grid (so coincident vertices, collinear and zero-area faces are
-// common) and its uv is its x, y; the rest are faces, each a size byte (3, 4 or 5 corners)
-// followed by that many vertex bytes (taken modulo the vertex count), at most 64 faces.
+// common), its uv is its x, y and its vertex colour its z, x; the rest are faces, each a size
+// byte (3, 4 or 5 corners) followed by that many vertex bytes (taken modulo the vertex count),
+// at most 64 faces.
 #include "fuzz_target.h"
 
 #include "geri/geometry/pipeline.h"
@@ -25,6 +26,7 @@ geri::PolygonMesh decodeSoup(const uint8_t* data, size_t size) {
     const geri::Vec3f position(coordinate(data[p]), coordinate(data[p + 1]), coordinate(data[p + 2]));
     mesh.positions.push_back(position);
     mesh.uvs.values.emplace_back((position.x + 2.0f) / 4.0f, (position.y + 2.0f) / 4.0f);
+    mesh.colors.values.emplace_back((position.z + 2.0f) / 4.0f, 0.5f, (position.x + 2.0f) / 4.0f);
   }
   const auto n = uint32_t(mesh.positions.size());
   if (n == 0) return mesh;
