@@ -6,12 +6,16 @@
 #include "scratch_dir.h"
 
 #include "geri/core/error.h"
+#include "geri/geometry/displace.h"
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/mesh_ops.h"
 #include "geri/geometry/mesh_write.h"
 #include "geri/geometry/pipeline.h"
 #include "geri/geometry/simplify.h"
+#include "geri/geometry/shapes.h"
 #include "geri/geometry/subdivide.h"
+#include "geri/imageio/image_io.h"
+#include "geri/imageio/textures.h"
 #include "geri/renderer/render.h"
 #include "geri/scene/load_scene.h"
 
@@ -236,6 +240,54 @@ TEST_SUITE("vertex_colors") {
         }
   }
 
+  TEST_CASE("with a kd texture, the vertex colour multiplies the textured kd and ka") {
+    // A uniform texture, so filtering leaves its value: each pixel is ambient × texture × colour.
+    const test::ScratchDir dir;
+    Image texel;
+    texel.width = texel.height = 8;
+    texel.channelNames = {"R", "G", "B"};
+    const double srgb[3] = {200 / 255.0, 100 / 255.0, 50 / 255.0};
+    for (int i = 0; i < 64; ++i)
+      for (double c : srgb) texel.pixels.push_back(float(c));
+    const std::string path = dir.path("solid.png");
+    writeDisplayImage(texel, path);
+    Scene scene;
+    scene.render.width = scene.render.height = 8;
+    scene.render.spp = 4;
+    scene.camera.position = {0, 0, 10};
+    scene.camera.lookAt = {0, 0, 0};
+    scene.camera.fovY = 5;  // the view is 0.87 units high, inside the quad
+    scene.ambient = Vec3f(0.8f);
+    scene.textures = {{path, true, TextureWrap::Repeat}};
+    Material material;
+    material.kd = material.ka = Vec3f(1.0f);
+    material.kdTexture = 0;
+    scene.materials = {material};
+    PolygonMesh quad;
+    quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+    quad.faceSizes = {4};
+    quad.faceIndices = {0, 1, 2, 3};
+    quad.uvs.values = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const Vec3f color(0.5f, 0.25f, 1.0f);
+    quad.colors.values.assign(4, color);
+    Object object;
+    object.name = "quad";
+    object.material = 0;
+    object.mesh = toTriangleMesh(quad);
+    object.mesh.triangleMaterials.assign(object.mesh.triangleCount(), 0);
+    scene.objects = {object};
+    const ImageTextures textures(scene.textures, dir.path("cache"));
+    RenderOptions options;
+    options.textures = &textures;
+    const Image image = render(scene, options);
+    for (int c = 0; c < 3; ++c) {
+      // The texture cache keeps half-float texels: 2^-11 relative.
+      const double expected = 0.8 * srgbToLinear(srgb[c]) * color[c];
+      CHECK(image.at(4, 4, c) == doctest::Approx(expected).epsilon(1e-3));
+      CHECK(image.at(0, 7, c) == doctest::Approx(expected).epsilon(1e-3));
+    }
+  }
+
   TEST_CASE("PLY colours: uchar and float, ASCII and binary, decoded from sRGB; alpha ignored with a warning") {
     test::ScratchDir dir;
     const std::string triangle = "3 0 1 2\n";
@@ -349,6 +401,34 @@ TEST_SUITE("vertex_colors") {
       message = e.what();
     }
     CHECK(message.find("COLOR_0") != std::string::npos);
+  }
+
+  TEST_CASE("a scene object's mesh file brings its colours to the renderer's triangles, through the geometry stage") {
+    test::ScratchDir dir;
+    const std::string mesh = dir.write("quad.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 0 1 0 1 1 1\nf 1 2 3 4\n");
+    const std::string text = R"({"materials": {"m": {"kd": [1, 1, 1]}}, "objects": [
+        {"name": "plain", "material": "m", "mesh": ")" + mesh + R"("},
+        {"name": "refined", "material": "m", "mesh": ")" + mesh + R"(", "transform": {"translate": [5, 0, 0]},
+         "geometry": [{"op": "subdivide", "scheme": "bilinear", "levels": 1}]}]})";
+    const Scene scene = loadSceneFromText(text, dir.path("scene.json"));
+    REQUIRE(scene.objects.size() == 2);
+    const TriangleMesh& plain = scene.objects[0].mesh;
+    REQUIRE(plain.colors.size() == plain.positions.size());
+    for (size_t v = 0; v < plain.positions.size(); ++v) {
+      const Vec3f p = plain.positions[v];
+      const Vec3f want = p.x < 0.5f ? (p.y < 0.5f ? Vec3f(1, 0, 0) : Vec3f(1, 1, 1)) : (p.y < 0.5f ? Vec3f(0, 1, 0) : Vec3f(0, 0, 1));
+      CHECK(plain.colors[v] == want);
+    }
+    // Bilinear refinement: the centre vertex is the mean of the four corners' colours.
+    const TriangleMesh& refined = scene.objects[1].mesh;
+    REQUIRE(refined.colors.size() == refined.positions.size());
+    bool sawCentre = false;
+    for (size_t v = 0; v < refined.positions.size(); ++v)
+      if (near(refined.positions[v].x, 5.5, 1e-6) && near(refined.positions[v].y, 0.5, 1e-6)) {
+        sawCentre = true;
+        checkColor(refined.colors[v], 0.5, 0.5, 0.5);
+      }
+    CHECK(sawCentre);
   }
 
   TEST_CASE("triangulation and repair keep colours with their corners and vertices") {
@@ -467,6 +547,28 @@ TEST_SUITE("vertex_colors") {
         CHECK(c[k] >= lo[k] - 1e-6f);
         CHECK(c[k] <= hi[k] + 1e-6f);
       }
+  }
+
+  TEST_CASE("displace gives split edges the mean of their ends' colours") {
+    // A flat displacement (height 0, offset 0.1 along +y) of a plane whose colour is linear in x
+    // and z: new vertices sit at edge midpoints, so their colours stay on the ramp.
+    auto field = std::make_shared<HeightField>();
+    field->width = field->height = 1;
+    field->values = {0.0f};
+    DisplaceOptions options;
+    options.texture = field;
+    options.offset = 0.1f;
+    options.edgeLength = 0.3f;
+    PolygonMesh plane = makePlane(2);
+    const auto colorAt = [](const Vec3f& p) { return Vec3f(0.5f + 0.25f * p.x, 0.5f - 0.25f * p.z, 0.25f); };
+    for (const Vec3f& p : plane.positions) plane.colors.values.push_back(colorAt(p));
+    const PolygonMesh out = displace(plane, options, "plane");
+    CHECK(out.positions.size() > 20);
+    REQUIRE(out.colors.values.size() == out.positions.size());
+    for (size_t v = 0; v < out.positions.size(); ++v) {
+      const Vec3f want = colorAt(out.positions[v]);
+      for (int k = 0; k < 3; ++k) CHECK(out.colors.values[v][k] == doctest::Approx(want[k]).epsilon(1e-6));
+    }
   }
 
   TEST_CASE("the geometry cache stores colours and keys on them") {

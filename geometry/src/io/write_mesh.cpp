@@ -351,8 +351,9 @@ void objText(const PolygonMesh& mesh, OutputFile& out) {
     } else {
       for (size_t c = mesh.faceIndices.size(); c-- > 0;) srgb[mesh.faceIndices[c]] = mesh.colors.values[mesh.colors.indices[c]];
     }
+    // Full channels stay exactly 1 (the float formula gives 0.99999994).
     for (Vec3f& c : srgb)
-      for (int k = 0; k < 3; ++k) c[k] = std::clamp(srgbFromLinear(std::clamp(c[k], 0.0f, 1.0f)), 0.0f, 1.0f);
+      for (int k = 0; k < 3; ++k) c[k] = c[k] >= 1.0f ? 1.0f : std::clamp(srgbFromLinear(std::max(c[k], 0.0f)), 0.0f, 1.0f);
   }
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     const Vec3f& v = mesh.positions[i];
