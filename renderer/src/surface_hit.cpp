@@ -18,6 +18,7 @@ SurfaceHit surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origi
   }
   hit.objectIndex = record.objectIndex;
   const Object& object = *record.object;
+  hit.hasColor = false;  // meshes with vertex colours set it below
   if (record.sphere) {
     const SphereData& s = *record.sphere;
     // Re-project onto the exact surface: the hit is then as accurate as a parametric point.
