@@ -139,6 +139,14 @@ class GltfImporter {
       if (camera.type == "orthographic") file_.ignored.add("orthographic cameras");
   }
 
+  // Whether the primitive's COLOR_0 is RGBA; geri reads its RGB.
+  bool colorHasAlpha(const tinygltf::Primitive& primitive) const {
+    const auto color = primitive.attributes.find("COLOR_0");
+    const auto& accessors = file_.model.accessors;
+    return color != primitive.attributes.end() && color->second >= 0 && size_t(color->second) < accessors.size() &&
+           accessors[size_t(color->second)].type == TINYGLTF_TYPE_VEC4;
+  }
+
   // The primitive as a polygon mesh in its node's space: positions, normals, uvs (v flipped:
   // glTF's t runs down the image, geri's v up; in double precision, as includes always have),
   // COLOR_0, triangles.
@@ -167,10 +175,9 @@ class GltfImporter {
       file_.ignored.add("point and line primitives", "primitive");
       return nullptr;
     }
+    if (colorHasAlpha(primitive)) file_.ignored.add("COLOR_0 alpha", "primitive");
     if (!primitive.targets.empty()) file_.ignored.add("morph targets", "primitive");
-    const gltf::PrimitiveGeometry geometry = gltf::readPrimitive(file_.source, meshIndex, p);
-    if (geometry.colorAlphaDropped) file_.ignored.add("COLOR_0 alpha", "primitive");
-    const PolygonMesh raw = primitiveMesh(geometry);
+    const PolygonMesh raw = primitiveMesh(gltf::readPrimitive(file_.source, meshIndex, p));
     MeshValidation validation;
     PolygonMesh prepared;
     try {

@@ -249,9 +249,9 @@ class GltfFlattener {
   std::vector<Vec3f> normalValues_;
   std::vector<char> vertexHasNormal_;
   std::vector<Vec2f> uvValues_;
-  std::vector<Vec3f> colorValues_;
   bool anyNormals_ = false;
   bool anyUvs_ = false;
+  std::vector<Vec3f> colorValues_;  // COLOR_0, white for primitives without it
   bool anyColors_ = false;
   bool colorAlphaDropped_ = false;
 };

@@ -211,6 +211,22 @@ std::vector<Vec3f> checkedPositions(const std::string& path, const tinyobj::attr
   return positions;
 }
 
+// The `v x y z r g b` extension (tinyobjloader keeps the colours only when every 'v' has them),
+// as linear RGB. The values are display colours, taken as sRGB and decoded; files whose values
+// exceed 1 were written on a 0–255 scale (as some scanners do) and are scaled down first.
+std::vector<Vec3f> vertexColors(const tinyobj::attrib_t& attrib, size_t positionCount) {
+  std::vector<Vec3f> colors;
+  if (attrib.colors.size() != 3 * positionCount || positionCount == 0) return colors;
+  double largest = 0;
+  for (double c : attrib.colors) largest = std::max(largest, c);
+  const double scale = largest > 1.0 ? 1.0 / 255.0 : 1.0;
+  const auto linear = [&](double c) { return linearFromSrgb(float(std::clamp(c * scale, 0.0, 1.0))); };
+  colors.resize(positionCount);
+  for (size_t v = 0; v < positionCount; ++v)
+    colors[v] = Vec3f(linear(attrib.colors[3 * v]), linear(attrib.colors[3 * v + 1]), linear(attrib.colors[3 * v + 2]));
+  return colors;
+}
+
 }  // namespace
 
 PointCloud readObjPoints(const std::string& path) {
@@ -233,26 +249,6 @@ PointCloud readObjPoints(const std::string& path) {
                              float(attrib.normals[3 * n + 2]));
   return cloud;
 }
-
-namespace {
-
-// The `v x y z r g b` extension (tinyobjloader keeps the colours only when every 'v' has them),
-// as linear RGB. The values are display colours, taken as sRGB and decoded; files whose values
-// exceed 1 were written on a 0–255 scale (as some scanners do) and are scaled down first.
-std::vector<Vec3f> vertexColors(const tinyobj::attrib_t& attrib, size_t positionCount) {
-  std::vector<Vec3f> colors;
-  if (attrib.colors.size() != 3 * positionCount || positionCount == 0) return colors;
-  double largest = 0;
-  for (double c : attrib.colors) largest = std::max(largest, c);
-  const double scale = largest > 1.0 ? 1.0 / 255.0 : 1.0;
-  const auto linear = [&](double c) { return linearFromSrgb(float(std::clamp(c * scale, 0.0, 1.0))); };
-  colors.resize(positionCount);
-  for (size_t v = 0; v < positionCount; ++v)
-    colors[v] = Vec3f(linear(attrib.colors[3 * v]), linear(attrib.colors[3 * v + 1]), linear(attrib.colors[3 * v + 2]));
-  return colors;
-}
-
-}  // namespace
 
 PolygonMesh readObj(const std::string& path, MeshReadWarnings& /*warnings*/) {
   tinyobj::ObjReaderConfig config;

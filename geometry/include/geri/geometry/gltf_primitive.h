@@ -88,8 +88,9 @@ struct PrimitiveGeometry {
   // TEXCOORD_0's (s, t) per vertex as decoded, t running down the image. Kept in double
   // precision: each reader flips t to geri's upward v in the arithmetic it always has.
   AccessorValues texcoords;
-  // COLOR_0 per vertex, linear RGB as the spec defines it (glTF 2.0, 3.7.2.1); an alpha
-  // component (VEC4) is dropped and colorAlphaDropped says so, for the caller's warning.
+  // COLOR_0 per vertex (float, or normalized unsigned byte or short; VEC3 or VEC4), linear RGB
+  // as the spec defines it (glTF 2.0, 3.7.2.1); an alpha component (VEC4) is dropped and
+  // colorAlphaDropped says so, for the caller's warning.
   bool hasColors = false;
   bool colorAlphaDropped = false;
   std::vector<Vec3f> colors;
@@ -104,8 +105,7 @@ int primitiveMode(const GltfSource& source, size_t mesh, size_t primitive);
 bool isTriangleMode(int mode);
 
 // Reads mesh `mesh`'s primitive `primitive` (a triangle mode): POSITION (float VEC3, required),
-// NORMAL (float VEC3), TEXCOORD_0 (float, or normalized unsigned byte or short, VEC2) and
-// COLOR_0 (the same component types, VEC3 or VEC4), one
+// NORMAL (float VEC3) and TEXCOORD_0 (float, or normalized unsigned byte or short, VEC2), one
 // element per vertex, and the indices (unsigned byte, short or int; none: the vertices in
 // order), each below the vertex count.
 PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t primitive);
