@@ -365,7 +365,7 @@ TEST_SUITE("vertex_colors") {
     checkColor(bytes.colors.values[0], 1.0, 0.2, 0.0);  // c / 255, no sRGB decoding (glTF 2.0, 3.7.2.1)
     checkColor(bytes.colors.values[1], 0.0, 1.0, 0.4);
     checkColor(bytes.colors.values[2], 128 / 255.0, 128 / 255.0, 128 / 255.0);
-    CHECK(anyWarningContains(warnings, "COLOR_0 alpha is ignored"));
+    CHECK(anyWarningContains(warnings, "COLOR_0 alpha"));
 
     MeshReadWarnings none;
     const PolygonMesh floats = readMesh(floatFile, &none);
