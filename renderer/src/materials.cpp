@@ -20,6 +20,14 @@ inline void copyShadingTerms(const Material& from, Material& to) {
   to.opacity = from.opacity;
 }
 
+// Vertex colours multiply kd and ka, after their textures (as glTF's base colour is factor ×
+// texture × COLOR_0). False-colour materials show their attribute and ignore them.
+inline void applyVertexColor(const SurfaceHit& hit, Material& terms) {
+  if (!hit.hasColor) return;
+  terms.kd = terms.kd * hit.color;
+  terms.ka = terms.ka * hit.color;
+}
+
 }  // namespace
 
 SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Material>& materials,
@@ -42,7 +50,12 @@ SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Materia
 
 const Material& SurfaceMaterials::termsAt(SurfaceHit& hit, const Material& material, const VertexAttribute* shown,
                                           Material& scratch) const {
-  if (!shown) return texturedAt(hit, material, scratch);
+  if (!shown) {
+    if (material.textured()) texturedAt(hit, material, scratch);  // writes the terms into scratch
+    else copyShadingTerms(material, scratch);
+    applyVertexColor(hit, scratch);
+    return scratch;
+  }
   const Visualization& vis = material.visualize;
   const float value = interpolate(*shown, hit.triangle, hit.u, hit.v, 0);
   copyShadingTerms(material, scratch);

@@ -26,7 +26,7 @@ class SurfaceMaterials {
   const Material& at(SurfaceHit& hit, Material& scratch) const {
     const Material& material = materials_[size_t(hit.material)];
     const VertexAttribute* shown = visualized_[size_t(hit.objectIndex)][size_t(hit.material)];
-    if (!shown && !material.textured()) return material;  // inline: most hits take this path
+    if (!shown && !material.textured() && !hit.hasColor) return material;  // inline: most hits take this path
     return termsAt(hit, material, shown, scratch);
   }
 

@@ -24,6 +24,7 @@ void surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec
   }
   hit.objectIndex = record.objectIndex;
   const Object& object = *record.object;
+  hit.hasColor = false;  // meshes with vertex colours set it below
   if (record.sphere) {
     const SphereData& s = *record.sphere;
     // Re-project onto the exact surface: the hit is then as accurate as a parametric point.
@@ -71,6 +72,10 @@ void surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec
     hit.triangle = tri;
     hit.u = u;
     hit.v = v;
+    if (!mesh.colors.empty()) {
+      hit.hasColor = true;
+      hit.color = w * mesh.colors[tri[0]] + u * mesh.colors[tri[1]] + v * mesh.colors[tri[2]];
+    }
     if (!mesh.uvs.empty()) {
       const Vec2f& t0 = mesh.uvs[tri[0]];
       const Vec2f& t1 = mesh.uvs[tri[1]];

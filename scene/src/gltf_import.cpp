@@ -140,9 +140,17 @@ class GltfImporter {
       if (camera.type == "orthographic") file_.ignored.add("orthographic cameras");
   }
 
+  // Whether the primitive's COLOR_0 is RGBA; geri reads its RGB.
+  bool colorHasAlpha(const tinygltf::Primitive& primitive) const {
+    const auto color = primitive.attributes.find("COLOR_0");
+    const auto& accessors = file_.model.accessors;
+    return color != primitive.attributes.end() && color->second >= 0 && size_t(color->second) < accessors.size() &&
+           accessors[size_t(color->second)].type == TINYGLTF_TYPE_VEC4;
+  }
+
   // The primitive as a polygon mesh in its node's space: positions, normals, uvs (v flipped:
   // glTF's t runs down the image, geri's v up; in double precision, as includes always have),
-  // triangles.
+  // COLOR_0, triangles.
   static PolygonMesh primitiveMesh(const gltf::PrimitiveGeometry& geometry) {
     PolygonMesh mesh;
     mesh.positions = geometry.positions;
@@ -150,6 +158,7 @@ class GltfImporter {
     if (geometry.hasTexcoords)
       for (size_t v = 0; v < geometry.texcoords.count; ++v)
         mesh.uvs.values.push_back(Vec2f{float(geometry.texcoords.at(v, 0)), float(1.0 - geometry.texcoords.at(v, 1))});
+    if (geometry.hasColors) mesh.colors.values = geometry.colors;  // linear, as COLOR_0 is
     mesh.faceIndices = geometry.corners;
     mesh.faceSizes.assign(mesh.faceIndices.size() / 3, 3);
     return mesh;
@@ -167,6 +176,7 @@ class GltfImporter {
       file_.ignored.add("point and line primitives", "primitive");
       return nullptr;
     }
+    if (colorHasAlpha(primitive)) file_.ignored.add("COLOR_0 alpha", "primitive");
     if (!primitive.targets.empty()) file_.ignored.add("morph targets", "primitive");
     const PolygonMesh raw = primitiveMesh(gltf::readPrimitive(file_.source, meshIndex, p));
     MeshValidation validation;

@@ -55,6 +55,8 @@ class GltfFlattener {
     finishAttributes();
     return std::move(mesh_);
   }
+  // Whether a COLOR_0 had an alpha component, which geri does not use.
+  bool colorAlphaDropped() const { return colorAlphaDropped_; }
 
  private:
   [[noreturn]] void failAt(const std::string& element, const std::string& problem) const {
@@ -249,9 +251,12 @@ class GltfFlattener {
       } else {
         uvValues_.push_back(Vec2f(0.0f, 0.0f));
       }
+      colorValues_.push_back(geometry.hasColors ? geometry.colors[v] : Vec3f(1.0f));
     }
     anyNormals_ |= useNormals;
     anyUvs_ |= geometry.hasTexcoords;
+    anyColors_ |= geometry.hasColors;
+    colorAlphaDropped_ |= geometry.colorAlphaDropped;
 
     // glTF's winding is counter-clockwise in the node's frame; a mirroring transform turns it
     // clockwise in the world, so the triangle is reversed to keep its front face outward.
@@ -268,7 +273,8 @@ class GltfFlattener {
   }
 
   // Normals and uvs are per vertex. Primitives that lack them (while others have them) get
-  // area-weighted normals from their own triangles and zero uvs, so the merged mesh stays uniform.
+  // area-weighted normals from their own triangles and zero uvs, so the merged mesh stays uniform;
+  // those without COLOR_0 get white, the colour glTF gives them (glTF 2.0, 3.7.2.1).
   void finishAttributes() {
     if (anyNormals_) {
       for (size_t corner = 0; corner + 2 < mesh_.faceIndices.size(); corner += 3) {
@@ -288,6 +294,7 @@ class GltfFlattener {
       mesh_.normals.values = std::move(normalValues_);
     }
     if (anyUvs_) mesh_.uvs.values = std::move(uvValues_);
+    if (anyColors_) mesh_.colors.values = std::move(colorValues_);
   }
 
   const tinygltf::Model& model_;
@@ -301,6 +308,9 @@ class GltfFlattener {
   std::vector<TextureTransform> textureTransforms_;  // per material
   bool anyNormals_ = false;
   bool anyUvs_ = false;
+  std::vector<Vec3f> colorValues_;  // COLOR_0, white for primitives without it
+  bool anyColors_ = false;
+  bool colorAlphaDropped_ = false;
 };
 
 // Textures are of no use to the mesh, and decoding them would only cost time and expose the
@@ -343,6 +353,7 @@ PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& war
   std::string ignored;
   for (const std::string& extension : gltf::unimplementedExtensions(model, implemented))
     ignored += (ignored.empty() ? "extension " : ", extension ") + extension;
+  if (flattener.colorAlphaDropped()) ignored += std::string(ignored.empty() ? "" : ", ") + "COLOR_0 alpha";
   if (!ignored.empty()) warnings.push_back(path + ": ignored: " + ignored);
   return mesh;
 }

@@ -110,6 +110,12 @@ struct PrimitiveGeometry {
   // TEXCOORD_0's (s, t) per vertex as decoded, t running down the image. Kept in double
   // precision: each reader flips t to geri's upward v in the arithmetic it always has.
   AccessorValues texcoords;
+  // COLOR_0 per vertex (float, or normalized unsigned byte or short; VEC3 or VEC4), linear RGB
+  // as the spec defines it (glTF 2.0, 3.7.2.1); an alpha component (VEC4) is dropped and
+  // colorAlphaDropped says so, for the caller's warning.
+  bool hasColors = false;
+  bool colorAlphaDropped = false;
+  std::vector<Vec3f> colors;
   // Three per triangle, counter-clockwise in the node's frame: strips and fans unrolled, a
   // trailing part-triangle left out.
   std::vector<uint32_t> corners;
