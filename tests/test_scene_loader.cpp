@@ -332,7 +332,16 @@ TEST_SUITE("scene_loader") {
     const std::string m = R"("materials": {"red": {}, "blue": {}}, )";
     CHECK(loadError("{" + m + R"("objects": [{"name": "a", "material": "reed", "shape": {"type": "sphere"}}]})")
               .find("objects[0].material: material \"reed\" is not defined (did you mean \"red\"?)") != std::string::npos);
-    CHECK(loadError("{" + m + R"("objects": [{"name": "a", "shape": {"type": "sphere"}}]})").find("missing required key \"material\"") != std::string::npos);
+    {
+      // An object without "material" renders with the default one, and says so.
+      const Scene s = loadSceneFromText("{" + m + R"("objects": [{"name": "a", "shape": {"type": "sphere"}}]})",
+                                        (scratch() / "scene.json").string());
+      REQUIRE(s.materials.size() == 3);
+      CHECK(s.materials[2].name == "(default)");
+      CHECK(s.objects[0].material == 2);
+      REQUIRE(s.warnings.size() == 1);
+      CHECK(s.warnings[0].find("objects[0] (\"a\"): no \"material\": the default material") != std::string::npos);
+    }
     CHECK(loadError("{" + m + R"("objects": [{"name": "a", "material": "red", "shape": {"type": "cone"}}]})").find("unknown shape \"cone\"") != std::string::npos);
     CHECK(loadError("{" + m + R"("objects": [{"name": "a", "material": "red"}]})").find("exactly one of") != std::string::npos);
     CHECK(loadError("{" + m + R"("objects": [{"name": "a", "material": "red", "shape": {"type": "sphere"}}, {"name": "a", "material": "red", "shape": {"type": "sphere"}}]})").find("used twice") != std::string::npos);
@@ -379,9 +388,12 @@ TEST_SUITE("scene_loader") {
     CHECK(s.objects[0].mesh.triangleMaterials == std::vector<int32_t>{1, 2});
     CHECK(s.objects[1].mesh.triangleMaterials == std::vector<int32_t>{1, 2});
     CHECK(s.objects[2].mesh.triangleMaterials == std::vector<int32_t>{0, 0});
-    // A mesh with no materials of its own needs the object's.
+    // A mesh with no materials of its own and no object material takes the default one.
     writeFile(scratch() / "bare.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
-    CHECK(loadError(R"({"objects": [{"name": "b", "mesh": "bare.obj"}]})").find("missing required key \"material\"") != std::string::npos);
+    const Scene bare = loadSceneFromText(R"({"objects": [{"name": "b", "mesh": "bare.obj"}]})", (scratch() / "scene.json").string());
+    REQUIRE(bare.materials.size() == 1);
+    CHECK(bare.materials[0].name == "(default)");
+    CHECK(bare.objects[0].mesh.triangleMaterials == std::vector<int32_t>{0});
   }
 
   TEST_CASE("an object's geometry list runs in order, stage by stage") {

@@ -184,14 +184,25 @@ TEST_CASE("OBJ: through a scene, faces of a missing or undefined material take t
   for (const std::string& w : scene.warnings)
     meshWarnings += contains(w, "'missing.mtl' not found") || contains(w, "material 'ghost'");
   CHECK(meshWarnings == 2);
-  // Without the object's material, faces without one are refused as for a mesh without MTL.
-  std::string message;
-  try {
-    geri::loadSceneFromText(R"({"objects": [{"name": "b", "mesh": "ghost.obj"}]})", scenePath);
-  } catch (const geri::InputError& e) {
-    message = e.what();
+  // Without the object's material, the MTL's red stays on its face and the face of the undefined
+  // one gets the default material (a scene material's defaults), with one warning naming it; a
+  // mesh whose MTL is missing is all default.
+  const geri::Scene bare = geri::loadSceneFromText(
+      R"({"objects": [{"name": "b", "mesh": "ghost.obj"}, {"name": "a", "mesh": "nomtl.obj"}]})", scenePath);
+  REQUIRE(bare.materials.size() == 2);
+  CHECK(bare.materials[0].name == "b/red");
+  CHECK(bare.materials[0].kd.x == doctest::Approx(1));
+  CHECK(bare.materials[1].name == "(default)");
+  CHECK(bare.materials[1].kd.x == doctest::Approx(geri::Material{}.kd.x));
+  CHECK(bare.objects[0].mesh.triangleMaterials == std::vector<int32_t>{0, 1});
+  CHECK(bare.objects[1].mesh.triangleMaterials == std::vector<int32_t>{1, 1});
+  size_t defaultWarnings = 0;
+  for (const std::string& w : bare.warnings) {
+    defaultWarnings += contains(w, "objects[0] (\"b\"): no \"material\", and the mesh gives none for 1 of its 2 triangles: "
+                                   "the default material");
+    defaultWarnings += contains(w, "objects[1] (\"a\"): no \"material\", and the mesh brings none: the default material");
   }
-  CHECK(contains(message, "the mesh gives no material for some of its faces"));
+  CHECK(defaultWarnings == 2);
 }
 
 // ---- OBJ: polygons of more than 255 corners --------------------------------------------------

@@ -114,6 +114,22 @@ int materialByName(const Node& node, const MaterialTable& table) {
   return it->second;
 }
 
+int defaultMaterial(Scene& scene, MaterialTable& table) {
+  if (table.defaultMaterial < 0) {
+    Material m;
+    m.name = kDefaultMaterialName;
+    table.defaultMaterial = int(scene.materials.size());
+    scene.materials.push_back(m);
+  }
+  return table.defaultMaterial;
+}
+
+std::string defaultMaterialWarning(const Node& objectNode, const Object& object, const std::string& why) {
+  return objectNode.path() + " (\"" + object.name + "\"): no \"material\"" + why +
+         ": the default material (a scene material's defaults: kd 0.8, no specular); add \"material\" to the "
+         "object to choose one";
+}
+
 void assignObjectMaterials(const Node& objectNode, const PolygonMesh& source, const std::string& meshPath, Object& object,
                            Scene& scene, MaterialTable& table) {
   const size_t triangleCount = object.mesh.triangleCount();
@@ -121,8 +137,11 @@ void assignObjectMaterials(const Node& objectNode, const PolygonMesh& source, co
     object.mesh.triangleMaterials.assign(triangleCount, object.material);
     return;
   }
-  if (source.materials.empty() || object.mesh.triangleMaterials.size() != triangleCount)
-    objectNode.fail("missing required key \"material\" (the mesh brings no materials of its own)");
+  if (source.materials.empty() || object.mesh.triangleMaterials.size() != triangleCount) {
+    scene.warnings.push_back(defaultMaterialWarning(objectNode, object, ", and the mesh brings none"));
+    object.mesh.triangleMaterials.assign(triangleCount, defaultMaterial(scene, table));
+    return;
+  }
   std::vector<int> sceneIndex(source.materials.size());
   for (size_t m = 0; m < source.materials.size(); ++m) {
     const std::string key = meshPath + "#" + std::to_string(m);
@@ -141,12 +160,17 @@ void assignObjectMaterials(const Node& objectNode, const PolygonMesh& source, co
     }
     sceneIndex[m] = it->second;
   }
+  size_t withoutMaterial = 0;
   for (size_t t = 0; t < triangleCount; ++t) {
     const int32_t local = object.mesh.triangleMaterials[t];
-    if (local < 0)
-      objectNode.fail("the mesh gives no material for some of its faces; add \"material\" to the object");
-    object.mesh.triangleMaterials[t] = sceneIndex[size_t(local)];
+    if (local < 0) ++withoutMaterial;
+    object.mesh.triangleMaterials[t] = local < 0 ? defaultMaterial(scene, table) : sceneIndex[size_t(local)];
   }
+  if (withoutMaterial)
+    scene.warnings.push_back(defaultMaterialWarning(
+        objectNode, object,
+        ", and the mesh gives none for " + std::to_string(withoutMaterial) + " of its " + std::to_string(triangleCount) +
+            " triangles"));
 }
 
 void checkVisualizations(Scene& scene, const MaterialTable& table) {

@@ -23,7 +23,16 @@ struct MaterialTable {
   std::map<std::string, int> meshMaterialCopies;  // "mesh path#material" → index of its scene copy
   std::vector<std::pair<int, Node>> visualized;   // false-colour materials, where they were written
   std::set<int> explicitRange;                    // ... of those, the ones with a "range"
+  int defaultMaterial = -1;                       // kDefaultMaterialName's index, once an object needs it
 };
+
+// The material of what has none (an object without "material" whose mesh gives none, or none for
+// some faces): a scene material's defaults, as pbrt-v4 gives such shapes its default diffuse one.
+// The parentheses keep it apart from every name a scene file can give.
+constexpr const char* kDefaultMaterialName = "(default)";
+int defaultMaterial(Scene& scene, MaterialTable& table);
+// The one warning for an object some of whose faces use it: `why` says which.
+std::string defaultMaterialWarning(const Node& objectNode, const Object& object, const std::string& why);
 
 // Appends the block's materials (and the textures they use) to the scene.
 void readMaterialsSection(const Node& node, const SceneFile& file, Scene& scene, MaterialTable& table);

@@ -87,7 +87,10 @@ class ObjectsReader {
 
       if (object.kind == ShapeKind::Curve && !object.moves()) placeCurve(object);
       if (object.kind != ShapeKind::Mesh) {
-        if (object.material < 0) objectNode.fail("missing required key \"material\"");
+        if (object.material < 0) {
+          scene.warnings.push_back(defaultMaterialWarning(objectNode, object, ""));
+          object.material = defaultMaterial(scene, materials_);
+        }
       } else {
         PolygonMesh processed;
         // A point cloud becomes a surface first: with the defaults when the list does not say how.
