@@ -253,7 +253,7 @@ TEST_SUITE("gltf") {
     const Texture& checker = scene.textures[size_t(glass.kdTexture)];
     CHECK(fs::equivalent(checker.path, fixture("checker.png")));
     CHECK(checker.colour);
-    CHECK(checker.wrap == TextureWrap::Mirror);
+    CHECK((checker.wrapU == TextureWrap::Mirror && checker.wrapV == TextureWrap::Mirror));
     // Vertex (0, 0, 0) has glTF uv (0.25, 0.1): geri's v runs up, so (0.25, 0.9).
     bool found = false;
     for (size_t v = 0; v < glassy.mesh.positions.size(); ++v) {
@@ -273,7 +273,7 @@ TEST_SUITE("gltf") {
     checkNear(metal.emission, Vec3f(1.0f));
     REQUIRE(metal.emissionTexture >= 0);
     const Texture& embedded = scene.textures[size_t(metal.emissionTexture)];
-    CHECK(embedded.wrap == TextureWrap::Clamp);
+    CHECK((embedded.wrapU == TextureWrap::Clamp && embedded.wrapV == TextureWrap::Clamp));
     CHECK(fs::path(embedded.path).parent_path() == cache.root() / "geri" / "gltf");
     CHECK(fs::path(embedded.path).extension() == ".png");
     CHECK(readText(embedded.path).substr(1, 3) == "PNG");

@@ -225,8 +225,8 @@ TEST_SUITE("scene_loader") {
     REQUIRE(s.textures.size() == 2);  // (wood.png, repeat) and (wood.png, mirror)
     CHECK(s.textures[0].path == (scratch() / "wood.png").string());
     CHECK(s.textures[0].colour);
-    CHECK(s.textures[0].wrap == TextureWrap::Repeat);
-    CHECK(s.textures[1].wrap == TextureWrap::Mirror);
+    CHECK((s.textures[0].wrapU == TextureWrap::Repeat && s.textures[0].wrapV == TextureWrap::Repeat));
+    CHECK((s.textures[1].wrapU == TextureWrap::Mirror && s.textures[1].wrapV == TextureWrap::Mirror));
     CHECK(s.materials[0].kdTexture == 0);
     CHECK(s.materials[0].kd.x == 1.0f);  // a texture's own colours unless kd says otherwise
     CHECK(s.materials[0].ka.x == 1.0f);

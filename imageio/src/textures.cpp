@@ -110,7 +110,8 @@ ImageTextures::ImageTextures(const std::vector<Texture>& textures, const std::st
     const OIIO::ImageSpec* spec = entry.handle ? state_->system->imagespec(entry.handle, nullptr) : nullptr;
     if (!spec) throw InputError({texture.path, 0, 0, ""}, "cannot open texture: " + state_->system->geterror());
     entry.channels = std::min(spec->nchannels, 3);
-    entry.options.swrap = entry.options.twrap = wrapOf(texture.wrap);
+    entry.options.swrap = wrapOf(texture.wrapU);  // s runs along u
+    entry.options.twrap = wrapOf(texture.wrapV);  // t = 1 − v: each mode continues v as it does t
     state_->entries.push_back(entry);
   }
 }

@@ -25,6 +25,17 @@ inline void copyShadingTerms(const Material& from, Material& to) {
 SurfaceMaterials::SurfaceMaterials(const Scene& scene, const std::vector<Material>& materials,
                                    const PerspectiveCamera& camera, const TextureSampler* textures)
     : materials_(materials), camera_(camera), textures_(textures), spp_(scene.render.spp) {
+  for (const Texture& texture : scene.textures) {
+    UvMap map;
+    const UvTransform& t = texture.uvTransform;
+    if (!t.identity()) {
+      // uv' = offset + R(rotation)·(scale ⊙ uv).
+      const double c = std::cos(double(t.rotation)), s = std::sin(double(t.rotation));
+      map = {false, float(c * t.scale.x), float(-s * t.scale.y), float(s * t.scale.x), float(c * t.scale.y),
+             t.offset.x, t.offset.y};
+    }
+    uvMaps_.push_back(map);
+  }
   visualized_.resize(scene.objects.size());
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     visualized_[o].assign(scene.materials.size(), nullptr);
@@ -95,10 +106,7 @@ const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& ma
   if (!hit.hasUv) return scratch;
   Vec2f dx, dy;
   uvFootprint(hit, dx, dy);
-  // Texture t runs down the image, v up the surface.
-  auto lookup = [&](int texture) {
-    return textures_->sample(texture, hit.uv.x, 1.0f - hit.uv.y, dx.x, -dx.y, dy.x, -dy.y);
-  };
+  auto lookup = [&](int texture) { return sample(texture, hit.uv, dx, dy); };
   if (material.kdTexture >= 0) {
     const Vec3f t = lookup(material.kdTexture);
     scratch.kd = material.kd * t;
@@ -110,27 +118,46 @@ const Material& SurfaceMaterials::texturedAt(SurfaceHit& hit, const Material& ma
   return scratch;
 }
 
+Vec3f SurfaceMaterials::sample(int texture, const Vec2f& uv, const Vec2f& dx, const Vec2f& dy) const {
+  const UvMap& map = uvMaps_[size_t(texture)];
+  // Texture t runs down the image, v up the surface.
+  if (map.identity) return textures_->sample(texture, uv.x, 1.0f - uv.y, dx.x, -dx.y, dy.x, -dy.y);
+  // The footprint's steps go through the map's linear part.
+  const Vec2f mapped(map.uu * uv.x + map.uv * uv.y + map.u0, map.vu * uv.x + map.vv * uv.y + map.v0);
+  const Vec2f mdx(map.uu * dx.x + map.uv * dx.y, map.vu * dx.x + map.vv * dx.y);
+  const Vec2f mdy(map.uu * dy.x + map.uv * dy.y, map.vu * dy.x + map.vv * dy.y);
+  return textures_->sample(texture, mapped.x, 1.0f - mapped.y, mdx.x, -mdx.y, mdy.x, -mdy.y);
+}
+
 // The shading normal through the material's normal map, then its bump map, kept on the
 // viewer's side of the surface. The tangent frame is dp/du and dp/dv made orthonormal about n.
 void SurfaceMaterials::bendNormal(SurfaceHit& hit, const Material& material, const Vec2f& dx, const Vec2f& dy) const {
   Vec3f n = hit.shadingNormal;
-  auto tangentFrame = [&](Vec3f& t, Vec3f& b) {
-    t = hit.dpdu - n * dot(n, hit.dpdu);
+  auto tangentFrame = [&](const Vec3f& dpdu, const Vec3f& dpdv, Vec3f& t, Vec3f& b) {
+    t = dpdu - n * dot(n, dpdu);
     const float lt = length(t);
     if (!(lt > 0)) return false;
     t = t / lt;
-    b = hit.dpdv - n * dot(n, hit.dpdv) - t * dot(t, hit.dpdv);
+    b = dpdv - n * dot(n, dpdv) - t * dot(t, dpdv);
     const float lb = length(b);
     if (!(lb > 0)) return false;
     b = b / lb;
     return true;
   };
   if (material.normalTexture >= 0) {
+    // The map's frame follows the texture's axes: under a UV transform those are dp/du' and
+    // dp/dv', [dp/du' dp/dv'] = [dp/du dp/dv]·L⁻¹ for the map's linear part L.
+    Vec3f dpdu = hit.dpdu, dpdv = hit.dpdv;
+    if (const UvMap& map = uvMaps_[size_t(material.normalTexture)]; !map.identity) {
+      const float det = map.uu * map.vv - map.uv * map.vu;
+      if (det != 0) {
+        dpdu = (map.vv * hit.dpdu - map.vu * hit.dpdv) / det;
+        dpdv = (map.uu * hit.dpdv - map.uv * hit.dpdu) / det;
+      }
+    }
     Vec3f t, b;
-    if (tangentFrame(t, b)) {
-      const Vec3f m = 2.0f * textures_->sample(material.normalTexture, hit.uv.x, 1.0f - hit.uv.y, dx.x, -dx.y, dy.x,
-                                               -dy.y) -
-                      Vec3f(1.0f);
+    if (tangentFrame(dpdu, dpdv, t, b)) {
+      const Vec3f m = 2.0f * sample(material.normalTexture, hit.uv, dx, dy) - Vec3f(1.0f);
       const Vec3f bent = m.x * t + m.y * b + m.z * n;
       if (length(bent) > 0) n = normalize(bent);
     }
@@ -140,9 +167,7 @@ void SurfaceMaterials::bendNormal(SurfaceHit& hit, const Material& material, con
     // with ∂h/∂u by central differences half a footprint wide (pbrt's choice), at least 1/4096.
     const float du = std::fmax(1.0f / 4096, 0.5f * (std::fabs(dx.x) + std::fabs(dy.x)));
     const float dv = std::fmax(1.0f / 4096, 0.5f * (std::fabs(dx.y) + std::fabs(dy.y)));
-    auto height = [&](float u, float v) {
-      return textures_->sample(material.bumpTexture, u, 1.0f - v, dx.x, -dx.y, dy.x, -dy.y).x;
-    };
+    auto height = [&](float u, float v) { return sample(material.bumpTexture, Vec2f(u, v), dx, dy).x; };
     const float dhdu = (height(hit.uv.x + du, hit.uv.y) - height(hit.uv.x - du, hit.uv.y)) / (2 * du);
     const float dhdv = (height(hit.uv.x, hit.uv.y + dv) - height(hit.uv.x, hit.uv.y - dv)) / (2 * dv);
     const Vec3f pu = hit.dpdu + (material.bumpScale * dhdu) * n, pv = hit.dpdv + (material.bumpScale * dhdv) * n;

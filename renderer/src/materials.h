@@ -29,11 +29,22 @@ class SurfaceMaterials {
   void uvFootprint(const SurfaceHit& hit, Vec2f& dx, Vec2f& dy) const;
   const Material& texturedAt(SurfaceHit& hit, const Material& material, Material& scratch) const;
   void bendNormal(SurfaceHit& hit, const Material& material, const Vec2f& dx, const Vec2f& dy) const;
+  // Texture `texture` at surface UV `uv` over the footprint (dx, dy), through its UV transform.
+  Vec3f sample(int texture, const Vec2f& uv, const Vec2f& dx, const Vec2f& dy) const;
+
+  // A texture's UV transform (Texture::uvTransform) as the affine map
+  // (u', v') = (uu·u + uv·v + u0, vu·u + vv·v + v0); the identity is flagged, so that lookups
+  // through it take the hit's UV as they are.
+  struct UvMap {
+    bool identity = true;
+    float uu = 1, uv = 0, vu = 0, vv = 1, u0 = 0, v0 = 0;
+  };
 
   const std::vector<Material>& materials_;
   const PerspectiveCamera& camera_;
   const TextureSampler* textures_;
   int spp_;
+  std::vector<UvMap> uvMaps_;  // per scene texture
   // Per object and scene material: the mesh attribute a false-colour material shows, or null.
   std::vector<std::vector<const VertexAttribute*>> visualized_;
 };

@@ -28,6 +28,8 @@ Vec3f gltfVec3(const std::vector<double>& v);
 class GltfIgnoredFeatures {
  public:
   void add(const std::string& what, const std::string& unit = "", size_t count = 1);
+  // Adds `what` (counted once) unless it is listed already.
+  void addOnce(const std::string& what);
   bool empty() const { return entries_.empty(); }
   // "skins (2), morph target weights (1 channel)"
   std::string summary() const;

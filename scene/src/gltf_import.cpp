@@ -51,6 +51,12 @@ void GltfIgnoredFeatures::add(const std::string& what, const std::string& unit, 
   entries_.push_back({what, unit, count});
 }
 
+void GltfIgnoredFeatures::addOnce(const std::string& what) {
+  for (const Entry& e : entries_)
+    if (e.what == what) return;
+  entries_.push_back({what, "", 1});
+}
+
 std::string GltfIgnoredFeatures::summary() const {
   std::string s;
   for (const Entry& e : entries_) {
@@ -89,7 +95,9 @@ void GltfFile::requireNumbers(const std::vector<double>& values, size_t expected
 namespace {
 
 // Extensions geri implements; any other one in extensionsRequired stops the import.
-const std::vector<std::string> kSupportedExtensions{"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+const std::vector<std::string> kSupportedExtensions{"KHR_lights_punctual", "KHR_materials_emissive_strength",
+                                                    "KHR_texture_transform", "KHR_materials_transmission",
+                                                    "KHR_materials_ior"};
 
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
@@ -167,7 +175,11 @@ class GltfImporter {
       return nullptr;
     }
     if (!primitive.targets.empty()) file_.ignored.add("morph targets", "primitive");
-    const PolygonMesh raw = primitiveMesh(gltf::readPrimitive(file_.source, meshIndex, p));
+    // The one UV set the mesh carries: the one its material's textures read.
+    const int texcoordSet = materials_.texcoordSet(primitive.material);
+    if (texcoordSet != 0 && !primitive.attributes.count("TEXCOORD_" + std::to_string(texcoordSet)))
+      file_.ignored.add("textures on primitives without the TEXCOORD set they use (untextured)", "primitive");
+    const PolygonMesh raw = primitiveMesh(gltf::readPrimitive(file_.source, meshIndex, p, texcoordSet));
     MeshValidation validation;
     PolygonMesh prepared;
     try {

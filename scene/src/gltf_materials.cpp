@@ -104,6 +104,56 @@ TextureWrap wrapMode(int glWrap) {
   }
 }
 
+constexpr const char* kTextureTransform = "KHR_texture_transform";
+constexpr const char* kTransmission = "KHR_materials_transmission";
+constexpr const char* kIor = "KHR_materials_ior";
+
+const tinygltf::Value* extensionValue(const tinygltf::ExtensionMap& extensions, const char* name) {
+  const auto it = extensions.find(name);
+  return it == extensions.end() ? nullptr : &it->second;
+}
+
+// `key` of an extension object as [a, b] of finite numbers; false when absent.
+bool numberPair(const GltfFile& file, const tinygltf::Value& object, const char* key, const std::string& element,
+                double pair[2]) {
+  if (!object.Has(key)) return false;
+  const tinygltf::Value& v = object.Get(key);
+  bool ok = v.IsArray() && v.ArrayLen() == 2;
+  for (int i = 0; ok && i < 2; ++i) {
+    ok = v.Get(i).IsNumber() && std::isfinite(v.Get(i).GetNumberAsDouble());
+    if (ok) pair[i] = v.Get(i).GetNumberAsDouble();
+  }
+  if (!ok) file.fail(element, std::string(key) + " is not [s, t] of two finite numbers");
+  return true;
+}
+
+// KHR_texture_transform (its extension spec) maps glTF's texture coordinates p = (s, t), t down
+// the image, to offset + R·(scale ⊙ p), with R the rotation by `rotation` radians that
+// implementations and the sample model TextureTransformTest agree on: s' = cos·s + sin·t,
+// t' = −sin·s + cos·t, counter-clockwise as the UV map is drawn with t down (the GLSL listing in
+// the spec has it transposed: KhronosGroup/glTF issue 1563). Geri's UVs are (u, v) = F(s, t) =
+// (s, 1 − t) and it samples at F(uv'), so its map is F∘A∘F. With D = diag(1, −1),
+// D·R·D is the rotation by the same angle counter-clockwise in (u, v) (v up), the scales stay,
+// and the offset becomes (offset_s + scale_t·sin r, 1 − offset_t − scale_t·cos r): zero for the
+// default transform, which stays the identity.
+UvTransform gltfUvTransform(const GltfFile& file, const tinygltf::Value& transform, const std::string& element) {
+  if (!transform.IsObject()) file.fail(element, "is not an object");
+  double offset[2] = {0, 0}, scale[2] = {1, 1}, rotation = 0;
+  numberPair(file, transform, "offset", element, offset);
+  numberPair(file, transform, "scale", element, scale);
+  if (transform.Has("rotation")) {
+    const tinygltf::Value& r = transform.Get("rotation");
+    if (!r.IsNumber() || !std::isfinite(r.GetNumberAsDouble())) file.fail(element, "rotation is not a finite number");
+    rotation = r.GetNumberAsDouble();
+  }
+  UvTransform t;
+  if (offset[0] == 0 && offset[1] == 0 && scale[0] == 1 && scale[1] == 1 && rotation == 0) return t;
+  t.rotation = float(rotation);
+  t.scale = Vec2f(float(scale[0]), float(scale[1]));
+  t.offset = Vec2f(float(offset[0] + scale[1] * std::sin(rotation)), float(1.0 - offset[1] - scale[1] * std::cos(rotation)));
+  return t;
+}
+
 }  // namespace
 
 bool keepEncodedGltfImage(tinygltf::Image* image, int imageIndex, std::string* error, std::string*, int, int,
@@ -175,16 +225,28 @@ Material GltfMaterials::phongMaterial(size_t m) {
   }
   if (source.alphaMode == "BLEND") material.opacity = std::clamp(float(pbr.baseColorFactor[3]), 0.0f, 1.0f);
   else if (source.alphaMode == "MASK") file_.ignored.add("alphaMode MASK", "material");
+  if (extensionValue(source.extensions, kIor)) {
+    // KHR_materials_ior: the dielectric's reflectance at normal incidence F0 = ((ior − 1)/(ior + 1))²
+    // (0.04 at the core spec's 1.5) in the highlight, and geri's ior for refraction.
+    const float ior = indexOfRefraction(source, name);
+    const double f0 = ior == 0 ? 1.0 : std::pow((double(ior) - 1) / (double(ior) + 1), 2.0);
+    material.ks = Vec3f(float(f0)) * (1.0f - metallic) + base * metallic;
+    if (ior == 0) file_.ignored.add("KHR_materials_ior ior 0 for refraction (1.5 used)", "material");
+    else material.ior = ior;
+  }
+  mapTransmission(source, name, material);
+  noteIgnoredExtensions(source.extensions, {"KHR_materials_emissive_strength", kTransmission, kIor});
 
   if (pbr.baseColorTexture.index >= 0)
-    material.kdTexture = textureIndex(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, true,
+    material.kdTexture = textureIndex(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                      pbr.baseColorTexture.extensions, true,
                                       name + ".pbrMetallicRoughness.baseColorTexture");
   if (source.emissiveTexture.index >= 0)
-    material.emissionTexture = textureIndex(source.emissiveTexture.index, source.emissiveTexture.texCoord, true,
-                                            name + ".emissiveTexture");
+    material.emissionTexture = textureIndex(source.emissiveTexture.index, source.emissiveTexture.texCoord,
+                                            source.emissiveTexture.extensions, true, name + ".emissiveTexture");
   if (source.normalTexture.index >= 0) {
-    material.normalTexture = textureIndex(source.normalTexture.index, source.normalTexture.texCoord, false,
-                                          name + ".normalTexture");
+    material.normalTexture = textureIndex(source.normalTexture.index, source.normalTexture.texCoord,
+                                          source.normalTexture.extensions, false, name + ".normalTexture");
     if (source.normalTexture.scale != 1.0) file_.ignored.add("normalTexture.scale other than 1", "material");
   }
   if (pbr.metallicRoughnessTexture.index >= 0) file_.ignored.add("metallicRoughnessTexture", "material");
@@ -201,25 +263,113 @@ float GltfMaterials::emissiveStrength(const tinygltf::Material& source, const st
   return float(strength.GetNumberAsDouble());
 }
 
-int GltfMaterials::textureIndex(int gltfTexture, int texCoord, bool colour, const std::string& user) {
+// KHR_materials_transmission: glTF's dielectric base turns from diffuse into specular
+// transmission, tinted by the base colour, by transmissionFactor T. In geri's terms the diffuse
+// share base·(1 − m) splits into kd (and ka) = base·(1 − m)·(1 − T) and transparency =
+// base·(1 − m)·T, a Whitted dielectric of the material's ior; reflectivity + transparency is
+// kept at most 1 per channel, as they split one ray's weight.
+void GltfMaterials::mapTransmission(const tinygltf::Material& source, const std::string& name, Material& material) const {
+  const tinygltf::Value* transmission = extensionValue(source.extensions, kTransmission);
+  if (!transmission) return;
+  const std::string element = name + ".extensions." + kTransmission;
+  if (!transmission->IsObject()) file_.fail(element, "is not an object");
+  if (transmission->Has("transmissionTexture"))
+    file_.ignored.add("KHR_materials_transmission.transmissionTexture", "material");
+  if (!transmission->Has("transmissionFactor")) return;  // the factor defaults to 0
+  const tinygltf::Value& value = transmission->Get("transmissionFactor");
+  const double factor = value.IsNumber() ? value.GetNumberAsDouble() : -1;
+  if (!(factor >= 0 && factor <= 1)) file_.fail(element, "transmissionFactor is not a number in [0, 1]");
+  if (factor == 0) return;
+  const Vec3f dielectric = material.kd;  // base·(1 − m)
+  material.kd = material.ka = dielectric * float(1 - factor);
+  material.transparency = dielectric * float(factor);
+  for (int c = 0; c < 3; ++c)
+    material.transparency[c] = std::clamp(material.transparency[c], 0.0f, std::max(0.0f, 1.0f - material.reflectivity[c]));
+}
+
+// KHR_materials_ior's ior: 0 (the spec's special case, a total reflector) or at least 1.
+float GltfMaterials::indexOfRefraction(const tinygltf::Material& source, const std::string& name) const {
+  const tinygltf::Value& ior = *extensionValue(source.extensions, kIor);
+  const std::string element = name + ".extensions." + kIor;
+  if (!ior.IsObject()) file_.fail(element, "is not an object");
+  if (!ior.Has("ior")) return 1.5f;
+  const tinygltf::Value& value = ior.Get("ior");
+  const double v = value.IsNumber() ? value.GetNumberAsDouble() : -1;
+  if (!std::isfinite(v) || !(v == 0 || v >= 1)) file_.fail(element, "ior is not 0 or a finite number of at least 1");
+  return float(v);
+}
+
+// Extensions on a material or texture that geri does not implement: named once in the file's
+// ignored features (those the file declares in extensionsUsed are there already).
+void GltfMaterials::noteIgnoredExtensions(const Extensions& extensions, const std::vector<std::string>& implemented) {
+  for (const auto& [extension, value] : extensions)
+    if (std::find(implemented.begin(), implemented.end(), extension) == implemented.end())
+      file_.ignored.addOnce("extension " + extension);
+}
+
+// The TEXCOORD set a texture reference reads: its texCoord, or KHR_texture_transform's.
+int GltfMaterials::referencedSet(int texCoord, const Extensions& extensions, const std::string& user) const {
+  int set = texCoord;
+  if (const tinygltf::Value* transform = extensionValue(extensions, kTextureTransform);
+      transform && transform->IsObject() && transform->Has("texCoord")) {
+    const tinygltf::Value& v = transform->Get("texCoord");
+    const double d = v.IsNumber() ? v.GetNumberAsDouble() : -1;
+    if (!(d >= 0 && d <= 65535 && d == std::floor(d)))
+      file_.fail(user + ".extensions." + kTextureTransform, "texCoord is not a non-negative integer");
+    set = int(d);
+  }
+  if (set < 0) file_.fail(user, "texCoord " + std::to_string(set) + " is negative; expected a TEXCOORD set, 0 or more");
+  return set;
+}
+
+int GltfMaterials::texcoordSet(int gltfMaterial) {
+  // A material index out of range is reported by materialIndex.
+  if (gltfMaterial < 0 || size_t(gltfMaterial) >= file_.model.materials.size()) return 0;
+  if (auto it = texcoordSets_.find(gltfMaterial); it != texcoordSets_.end()) return it->second;
+  const tinygltf::Material& source = file_.model.materials[size_t(gltfMaterial)];
+  const std::string name = gltfIndexed("materials", size_t(gltfMaterial));
+  std::vector<int> sets;
+  auto add = [&](int index, int texCoord, const Extensions& extensions, const std::string& user) {
+    if (index >= 0) sets.push_back(referencedSet(texCoord, extensions, user));
+  };
+  const auto& pbr = source.pbrMetallicRoughness;
+  add(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions,
+      name + ".pbrMetallicRoughness.baseColorTexture");
+  add(source.emissiveTexture.index, source.emissiveTexture.texCoord, source.emissiveTexture.extensions,
+      name + ".emissiveTexture");
+  add(source.normalTexture.index, source.normalTexture.texCoord, source.normalTexture.extensions,
+      name + ".normalTexture");
+  int set = sets.empty() ? 0 : sets.front();
+  if (std::any_of(sets.begin(), sets.end(), [&](int s) { return s != set; })) {
+    set = 0;
+    file_.ignored.add("textures of one material on different TEXCOORD sets (TEXCOORD_0 used)", "material");
+  }
+  return texcoordSets_[gltfMaterial] = set;
+}
+
+int GltfMaterials::textureIndex(int gltfTexture, int texCoord, const Extensions& extensions, bool colour,
+                                const std::string& user) {
   file_.checkIndex(gltfTexture, file_.model.textures.size(), user, "texture");
-  if (texCoord != 0) file_.ignored.add("texture coordinate sets other than TEXCOORD_0", "texture reference");
+  referencedSet(texCoord, extensions, user);  // checked; texcoordSet chose the primitive's set
+  noteIgnoredExtensions(extensions, {kTextureTransform});
   const tinygltf::Texture& texture = file_.model.textures[size_t(gltfTexture)];
   const std::string textureName = gltfIndexed("textures", size_t(gltfTexture));
   if (texture.source < 0) file_.fail(textureName, "has no source image (or only one given by an extension)");
   file_.checkIndex(texture.source, file_.model.images.size(), textureName, "image");
+  noteIgnoredExtensions(texture.extensions, {});
   Texture t;
   t.path = imagePath(size_t(texture.source));
   t.colour = colour;
   if (texture.sampler >= 0) {
     file_.checkIndex(texture.sampler, file_.model.samplers.size(), textureName, "sampler");
     const tinygltf::Sampler& sampler = file_.model.samplers[size_t(texture.sampler)];
-    t.wrap = wrapMode(sampler.wrapS);
-    if (sampler.wrapT != sampler.wrapS) file_.ignored.add("wrapT differing from wrapS (wrapS is used)", "sampler");
+    t.wrapU = wrapMode(sampler.wrapS);
+    t.wrapV = wrapMode(sampler.wrapT);
   }
+  if (const tinygltf::Value* transform = extensionValue(extensions, kTextureTransform))
+    t.uvTransform = gltfUvTransform(file_, *transform, user + ".extensions." + kTextureTransform);
   for (size_t i = 0; i < file_.scene.textures.size(); ++i)
-    if (const Texture& known = file_.scene.textures[i]; known.path == t.path && known.colour == t.colour && known.wrap == t.wrap)
-      return int(i);
+    if (file_.scene.textures[i] == t) return int(i);
   file_.scene.textures.push_back(t);
   return int(file_.scene.textures.size() - 1);
 }

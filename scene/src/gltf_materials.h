@@ -7,10 +7,12 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace tinygltf {
 struct Image;
 struct Material;
+class Value;
 }
 
 namespace geri::detail {
@@ -30,16 +32,27 @@ class GltfMaterials {
   // The scene material for glTF material `gltfMaterial` (−1: none, the default grey), added to
   // file.scene with its textures on first use. `user` names the primitive, for messages.
   int materialIndex(int gltfMaterial, const std::string& user);
+  // The TEXCOORD_n set the textures of glTF material `gltfMaterial` (−1: none) read: theirs
+  // when they agree (the KHR_texture_transform texCoord overriding a reference's own), else 0
+  // with a note in the file's ignored features. Geri carries one UV set per mesh.
+  int texcoordSet(int gltfMaterial);
 
  private:
+  using Extensions = std::map<std::string, tinygltf::Value>;  // tinygltf::ExtensionMap
+
   Material phongMaterial(size_t m);
   float emissiveStrength(const tinygltf::Material& source, const std::string& name) const;
-  int textureIndex(int gltfTexture, int texCoord, bool colour, const std::string& user);
+  void mapTransmission(const tinygltf::Material& source, const std::string& name, Material& material) const;
+  float indexOfRefraction(const tinygltf::Material& source, const std::string& name) const;
+  int textureIndex(int gltfTexture, int texCoord, const Extensions& extensions, bool colour, const std::string& user);
+  int referencedSet(int texCoord, const Extensions& extensions, const std::string& user) const;
+  void noteIgnoredExtensions(const Extensions& extensions, const std::vector<std::string>& implemented);
   std::string imagePath(size_t image);
   std::string materialPrefix() const;
 
   GltfFile& file_;
   std::map<int, int> materials_;  // glTF material (−1: none) → scene material
+  std::map<int, int> texcoordSets_;  // glTF material → its TEXCOORD set
   std::map<size_t, std::string> imagePaths_;
 };
 

@@ -263,7 +263,7 @@ bool isTriangleMode(int mode) {
   return mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN;
 }
 
-PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p) {
+PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p, int texcoordSet) {
   const tinygltf::Primitive& primitive = source.model().meshes[mesh].primitives[p];
   const std::string name = source.primitiveName(mesh, p);
   const int mode = primitiveMode(source, mesh, p);
@@ -294,13 +294,14 @@ PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t p)
     for (size_t v = 0; v < normals.count; ++v)
       geometry.normals.push_back(Vec3f(float(normals.at(v, 0)), float(normals.at(v, 1)), float(normals.at(v, 2))));
   }
-  if (const int uvIndex = attributeAccessor(primitive, "TEXCOORD_0"); uvIndex >= 0) {
+  const std::string texcoords = "TEXCOORD_" + std::to_string(texcoordSet);
+  if (const int uvIndex = attributeAccessor(primitive, texcoords.c_str()); uvIndex >= 0) {
     geometry.texcoords = readAccessor(
         source, uvIndex,
-        {name, "TEXCOORD_0", TINYGLTF_TYPE_VEC2,
+        {name, texcoords, TINYGLTF_TYPE_VEC2,
          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
          IntegerNormalization::Required, "vertex"});
-    sameCount(geometry.texcoords, "TEXCOORD_0");
+    sameCount(geometry.texcoords, texcoords.c_str());
     geometry.hasTexcoords = true;
   }
 

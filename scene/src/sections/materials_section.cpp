@@ -6,8 +6,59 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
 
 namespace geri::detail {
+
+namespace {
+
+TextureWrap wrapMode(const Node& node) {
+  const std::string w = node.choice({"repeat", "clamp", "mirror"}, "wrap mode");
+  return w == "repeat" ? TextureWrap::Repeat : w == "clamp" ? TextureWrap::Clamp : TextureWrap::Mirror;
+}
+
+// "wrap": one mode for both axes, or [u mode, v mode].
+std::pair<TextureWrap, TextureWrap> readWrap(const Node& node) {
+  const char* expected = "expected a wrap mode (\"repeat\", \"clamp\", \"mirror\") or one per axis as [u, v]";
+  if (node.value().is_string()) {
+    const TextureWrap w = wrapMode(node);
+    return {w, w};
+  }
+  if (!node.value().is_array()) node.fail(std::string(expected) + ", got " + typeName(node.value()));
+  if (node.size() != 2) node.fail(std::string(expected) + ", got " + std::to_string(node.size()) + " elements");
+  return {wrapMode(node.element(0)), wrapMode(node.element(1))};
+}
+
+// [u, v], each in [lo, hi].
+Vec2f readUvPair(const Node& node, double lo, double hi) {
+  node.expectArray();
+  if (node.size() != 2) node.fail("expected [u, v], got " + std::to_string(node.size()) + " elements");
+  return Vec2f(float(node.element(0).number(lo, hi)), float(node.element(1).number(lo, hi)));
+}
+
+// "uv_transform": {"offset": [u, v], "rotation": degrees, "scale": [u, v] or a number}, in the
+// scene's UV convention (v up the image): uv' = offset + R(rotation)·(scale ⊙ uv).
+UvTransform readUvTransform(const Node& node) {
+  ObjectReader o(node, {"offset", "rotation", "scale"});
+  o.finish();
+  UvTransform t;
+  if (auto v = o.optional("offset")) t.offset = readUvPair(*v, -1e6, 1e6);
+  if (auto v = o.optional("rotation")) t.rotation = float(v->number(-360, 360) * M_PI / 180.0);
+  if (auto v = o.optional("scale")) {
+    if (v->value().is_number()) {
+      const float scale = float(v->number(-1e6, 1e6));
+      t.scale = Vec2f(scale, scale);
+    } else {
+      t.scale = readUvPair(*v, -1e6, 1e6);
+    }
+    if (t.scale.x == 0 || t.scale.y == 0) v->fail("expected a non-zero scale on each axis (zero shrinks the texture to a point)");
+  }
+  return t;
+}
+
+}  // namespace
 
 void readMaterialsSection(const Node& node, const SceneFile& file, Scene& scene, MaterialTable& table) {
   node.expectObject();
@@ -15,27 +66,38 @@ void readMaterialsSection(const Node& node, const SceneFile& file, Scene& scene,
     const Node m = node.member(it.key());
     ObjectReader o(m, {"ka", "kd", "ks", "shininess", "emission", "reflectivity", "transparency", "ior", "opacity",
                        "kd_texture", "ks_texture", "emission_texture", "normal_texture", "bump_texture",
-                       "bump_scale", "wrap", "visualize", "range", "colormap", "legend", "animation"});
+                       "bump_scale", "wrap", "uv_transform", "visualize", "range", "colormap", "legend", "animation"});
     o.finish();
     Material mat;
     mat.name = it.key();
-    TextureWrap wrap = TextureWrap::Repeat;
-    if (auto v = o.optional("wrap")) {
-      const std::string w = v->choice({"repeat", "clamp", "mirror"}, "wrap mode");
-      wrap = w == "repeat" ? TextureWrap::Repeat : w == "clamp" ? TextureWrap::Clamp : TextureWrap::Mirror;
-    }
+    // The material's "wrap" and "uv_transform" hold for its textures; a texture given as an object
+    // may set its own.
+    Texture defaults;
+    if (auto v = o.optional("wrap")) std::tie(defaults.wrapU, defaults.wrapV) = readWrap(*v);
+    if (auto v = o.optional("uv_transform")) defaults.uvTransform = readUvTransform(*v);
     auto texture = [&](const char* key, bool colour = true) {
       const Node t = m.member(key);
-      Texture tex;
-      tex.path = file.resolve(t.nonEmptyString());
+      Texture tex = defaults;
       tex.colour = colour;
-      tex.wrap = wrap;
+      std::optional<Node> fileName;
+      if (t.value().is_object()) {
+        ObjectReader to(t, {"file", "wrap", "uv_transform"});
+        to.finish();
+        fileName = to.get("file");
+        if (auto v = to.optional("wrap")) std::tie(tex.wrapU, tex.wrapV) = readWrap(*v);
+        if (auto v = to.optional("uv_transform")) tex.uvTransform = readUvTransform(*v);
+      } else if (t.value().is_string()) {
+        fileName = t;
+      } else {
+        t.fail(std::string("expected an image file name or {\"file\": …, \"wrap\": …, \"uv_transform\": …}, got ") +
+               typeName(t.value()));
+      }
+      tex.path = file.resolve(fileName->nonEmptyString());
       std::error_code ec;
       if (!std::filesystem::is_regular_file(tex.path, ec))
-        t.fail("texture file \"" + tex.path + "\" does not exist or is not a file");
+        fileName->fail("texture file \"" + tex.path + "\" does not exist or is not a file");
       for (size_t i = 0; i < scene.textures.size(); ++i)
-        if (scene.textures[i].path == tex.path && scene.textures[i].colour == tex.colour && scene.textures[i].wrap == tex.wrap)
-          return int(i);
+        if (scene.textures[i] == tex) return int(i);
       scene.textures.push_back(tex);
       return int(scene.textures.size() - 1);
     };
@@ -57,8 +119,9 @@ void readMaterialsSection(const Node& node, const SceneFile& file, Scene& scene,
       if (mat.bumpTexture < 0) v->fail("\"bump_scale\" belongs to a material with a \"bump_texture\"");
       mat.bumpScale = float(v->number(-1e6, 1e6));
     }
-    if (o.has("wrap") && !mat.textured())
-      m.member("wrap").fail("\"wrap\" belongs to a material with a texture");
+    for (const char* key : {"wrap", "uv_transform"})
+      if (o.has(key) && !mat.textured())
+        m.member(key).fail("\"" + std::string(key) + "\" belongs to a material with a texture");
     if (auto v = o.optional("kd")) mat.kd = v->colour();
     mat.ka = mat.kd;
     if (auto v = o.optional("ka")) mat.ka = v->colour();

@@ -85,7 +85,7 @@ struct PrimitiveGeometry {
   bool hasNormals = false;
   std::vector<Vec3f> normals;  // one per position when hasNormals
   bool hasTexcoords = false;
-  // TEXCOORD_0's (s, t) per vertex as decoded, t running down the image. Kept in double
+  // TEXCOORD_n's (s, t) per vertex as decoded (n: readPrimitive's texcoordSet), t running down the image. Kept in double
   // precision: each reader flips t to geri's upward v in the arithmetic it always has.
   AccessorValues texcoords;
   // Three per triangle, counter-clockwise in the node's frame: strips and fans unrolled, a
@@ -99,9 +99,9 @@ int primitiveMode(const GltfSource& source, size_t mesh, size_t primitive);
 bool isTriangleMode(int mode);
 
 // Reads mesh `mesh`'s primitive `primitive` (a triangle mode): POSITION (float VEC3, required),
-// NORMAL (float VEC3) and TEXCOORD_0 (float, or normalized unsigned byte or short, VEC2), one
-// element per vertex, and the indices (unsigned byte, short or int; none: the vertices in
-// order), each below the vertex count.
-PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t primitive);
+// NORMAL (float VEC3) and TEXCOORD_<texcoordSet> (float, or normalized unsigned byte or short,
+// VEC2), one element per vertex, and the indices (unsigned byte, short or int; none: the
+// vertices in order), each below the vertex count.
+PrimitiveGeometry readPrimitive(const GltfSource& source, size_t mesh, size_t primitive, int texcoordSet = 0);
 
 }  // namespace geri::gltf
