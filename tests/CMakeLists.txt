@@ -14,6 +14,7 @@ add_executable(geri_tests
   test_animation.cpp
   test_sequence.cpp
   test_gltf.cpp
+  test_gltf_materials.cpp
   test_render_limits.cpp
   test_hostile_input.cpp
   test_curves.cpp
@@ -41,7 +42,7 @@ target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 geri_target_defaults(geri_tests)
 
-foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf render_limits hostile_input curves patches reconstruct geometry_cache)
+foreach(suite transform mesh_ops halfedge_mesh mesh_io scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf gltf_materials render_limits hostile_input curves patches reconstruct geometry_cache)
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()
