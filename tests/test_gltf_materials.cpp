@@ -454,6 +454,38 @@ TEST_SUITE("gltf_materials") {
     CHECK(r.unlikeWithout > r.tested / 4);
   }
 
+  TEST_CASE("a normal map's tangent frame turns with its uv_transform") {
+    const ScratchDir dir;
+    // A constant tangent-space normal tilted 45° towards the texture's +u: RGB = (n + 1)/2.
+    const float tilt = float(std::sqrt(0.5));
+    Image img;
+    img.width = img.height = 8;
+    img.channelNames = {"R", "G", "B"};
+    for (int i = 0; i < 64; ++i) img.pixels.insert(img.pixels.end(), {(tilt + 1) / 2, 0.5f, (tilt + 1) / 2});
+    writeExr(img, dir.path("tilt.exr"), ExrPixelType::Float);
+    dir.write("quad.obj", "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                          "f 1/1/1 2/2/1 3/3/1 4/4/1\n");
+    // Light from (0, −1, 1)/√2 of intensity 0.5 on kd = 1: the pixel is 0.5·N·L.
+    auto rendered = [&](const std::string& transform) {
+      const Scene scene = loadSceneFromText(
+          R"({"render": {"width": 16, "height": 16, "spp": 1}, "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov_y": 30},
+              "lights": [{"type": "directional", "direction": [0, 1, -1], "intensity": [0.5, 0.5, 0.5]}],
+              "materials": {"m": {"kd": [1, 1, 1], "normal_texture": {"file": "tilt.exr")" + transform + R"(}}},
+              "objects": [{"name": "quad", "mesh": "quad.obj", "material": "m"}]})",
+          dir.path("scene.json"));
+      const Image image = renderScene(scene, dir);
+      double mean = 0;
+      for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) mean += image.at(x, y, 0) / 256.0;
+      return mean;
+    };
+    // Untransformed, the normal tilts towards dp/du = +x: N·L = (1/√2)·(1/√2) = 1/2.
+    CHECK(rendered("") == doctest::Approx(0.5 * 0.5).epsilon(0.01));
+    // Turned 90°: u′ = −v, so the texture's +u runs along dp/du′ = −dp/dv = −y, towards the
+    // light: N = (0, −1, 1)/√2 = L.
+    CHECK(rendered(R"(, "uv_transform": {"rotation": 90})") == doctest::Approx(0.5).epsilon(0.01));
+  }
+
   TEST_CASE("scene-format texture keys: per-axis wrap, uv_transform defaults and overrides, bad values") {
     const ScratchDir dir;
     dir.write("wood.png", "stand-in bytes: the loader checks the file exists");
