@@ -76,7 +76,8 @@ struct Visualization {
 struct Material {
   std::string name;
   // Indices into Scene::textures, or −1. kd_texture scales kd and ka (which then default to 1),
-  // ks_texture ks, emission_texture emission, per channel, at the hit's UV.
+  // ks_texture ks, emission_texture emission, per channel, at the hit's UV (through the
+  // texture's Texture::uvTransform).
   int kdTexture = -1, ksTexture = -1, emissionTexture = -1;
   // Data textures that bend the shading normal: a tangent-space normal map (RGB = (n + 1)/2 in
   // the frame dp/du, dp/dv, n), and a height field whose slope, times bumpScale scene units per
@@ -159,7 +160,7 @@ struct Scene {
   Vec3f ambient{0.0f};
   Vec3f background{0.0f};
   std::vector<Material> materials;
-  std::vector<Texture> textures;  // each (path, colour, wrap) once
+  std::vector<Texture> textures;  // each (path, colour, wrap, UV transform) once
   std::vector<Light> lights;
   std::vector<Object> objects;
   // What moves besides objects: the camera's keys, and per light and per material (indexed as
