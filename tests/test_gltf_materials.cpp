@@ -394,6 +394,9 @@ TEST_SUITE("gltf_materials") {
     quad.material = R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"scale": [2]}}}}})";
     error = loadError(R"({"include": ")" + quad.write(dir, "bad3") + "\"}", dir.path("scene.json"));
     CHECK(error.find("baseColorTexture.extensions.KHR_texture_transform: scale is not [s, t] of two finite numbers") != std::string::npos);
+    quad.material = R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"scale": [1e300, 1]}}}}})";
+    error = loadError(R"({"include": ")" + quad.write(dir, "bad4") + "\"}", dir.path("scene.json"));
+    CHECK(error.find("KHR_texture_transform: offset, rotation or scale is too large for single precision") != std::string::npos);
   }
 
   TEST_CASE("one warning per file names every ignored extension, declared or only used") {

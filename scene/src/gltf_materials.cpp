@@ -150,7 +150,10 @@ UvTransform gltfUvTransform(const GltfFile& file, const tinygltf::Value& transfo
   if (offset[0] == 0 && offset[1] == 0 && scale[0] == 1 && scale[1] == 1 && rotation == 0) return t;
   t.rotation = float(rotation);
   t.scale = Vec2f(float(scale[0]), float(scale[1]));
-  t.offset = Vec2f(float(offset[0] + scale[1] * std::sin(rotation)), float(1.0 - offset[1] - scale[1] * std::cos(rotation)));
+  t.offset = Vec2f(float(offset[0] + scale[1] * std::sin(rotation)),
+                   float(1.0 - offset[1] - scale[1] * std::cos(rotation)));
+  for (float v : {t.offset.x, t.offset.y, t.rotation, t.scale.x, t.scale.y})
+    if (!std::isfinite(v)) file.fail(element, "offset, rotation or scale is too large for single precision");
   return t;
 }
 
