@@ -11,6 +11,8 @@
 
 #include <doctest/doctest.h>
 
+#include "base64.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -494,20 +496,7 @@ PolygonMesh checkBothWaysAgree(const std::string& file, float tolerance = kToler
   return mesh;
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    uint32_t chunk = uint32_t(uint8_t(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 2]));
-    out += digits[(chunk >> 18) & 63];
-    out += digits[(chunk >> 12) & 63];
-    out += i + 1 < bytes.size() ? digits[(chunk >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[chunk & 63] : '=';
-  }
-  return out;
-}
+using test::base64;
 
 // Little-endian bytes of plain values, for the buffers of the files written here.
 class Bytes {

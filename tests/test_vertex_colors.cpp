@@ -21,6 +21,8 @@
 
 #include <doctest/doctest.h>
 
+#include "base64.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -56,20 +58,7 @@ struct Bytes {
   }
 };
 
-std::string base64(const std::string& bytes) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    uint32_t chunk = uint32_t(uint8_t(bytes[i])) << 16;
-    if (i + 1 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 1])) << 8;
-    if (i + 2 < bytes.size()) chunk |= uint32_t(uint8_t(bytes[i + 2]));
-    out += digits[(chunk >> 18) & 63];
-    out += digits[(chunk >> 12) & 63];
-    out += i + 1 < bytes.size() ? digits[(chunk >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[chunk & 63] : '=';
-  }
-  return out;
-}
+using test::base64;
 
 // One triangle with COLOR_0 given as `colorBytes` of `componentType` and `type` (VEC3, VEC4).
 std::string gltfTriangle(const Bytes& colorBytes, int componentType, const std::string& type, bool normalized) {
