@@ -116,6 +116,23 @@ TEST_SUITE("scene_loader") {
     CHECK(loadError("{\"objects\": [] } trailing").find("scene.json:1:") != std::string::npos);
   }
 
+  TEST_CASE("comments are read past, and positions after them stay those of the text") {
+    const std::string commented = "// a scene\n{\"objects\": [], /* the camera:\n   wide */ \"camera\": {\"fov_y\": 70}, "
+                                  "// trailing\n \"render\": {\"width\": 32 /* px */, \"height\": 16}}\n// end\n";
+    const Scene s = loadSceneFromText(commented, (scratch() / "scene.json").string());
+    CHECK(s.camera.fovY == doctest::Approx(70));
+    CHECK(s.render.width == 32);
+    CHECK(s.render.height == 16);
+    // The unknown key is on line 4, column 4, with two lines of comments before it.
+    const std::string e = loadError("/* one\n two */ {\"objects\": [],\n \"camera\": { // c\n   \"fov\": 30}}");
+    CHECK(e.find("scene.json:4:4: camera.fov: unknown key") != std::string::npos);
+    // A value after a comment on its own line is placed where it is.
+    const std::string w = loadError("{\"objects\": [],\n \"render\": {\n // width:\n  \"width\": 0}}");
+    CHECK(w.find("scene.json:4:3: render.width: value 0 is out of range") != std::string::npos);
+    // An unterminated block comment is invalid JSON, with its position.
+    CHECK(loadError("{\"objects\": [] /* open").find("invalid JSON") != std::string::npos);
+  }
+
   TEST_CASE("unknown keys name the key path, line, column and the closest key") {
     const std::string e = loadError("{\"objects\": [],\n \"camera\": {\n   \"fov\": 30}}");
     CHECK(e.find("scene.json:3:4: camera.fov: unknown key \"fov\" (did you mean \"fov_y\"?)") != std::string::npos);

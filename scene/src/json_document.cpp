@@ -216,7 +216,10 @@ JsonDocument parseJsonDocument(const std::string& text, const std::string& file)
   const char* cursor = text.data();
   LocatingSax sax(text, file, &cursor, doc);
   TrackingIterator first(text.data(), &cursor), last(text.data() + text.size(), &cursor);
-  nlohmann::ordered_json::sax_parse(first, last, &sax);
+  // Comments (// to the end of the line, /* … */) are read past, as editors and JSONC write
+  // them; positions stay those of the text as written.
+  nlohmann::ordered_json::sax_parse(first, last, &sax, nlohmann::ordered_json::input_format_t::json, true,
+                                    /*ignore_comments=*/true);
   return doc;
 }
 
