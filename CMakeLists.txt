@@ -32,6 +32,11 @@ add_subdirectory(renderer)
 add_subdirectory(compare)
 add_subdirectory(tools)
 
+# The README and docs/ side by side under share/doc/geri, so the README's links to docs/ hold.
+include(GNUInstallDirs)
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+
 if(GERI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -6,6 +6,14 @@ file(MAKE_DIRECTORY ${CLI_OUT})
 add_test(NAME cli.version COMMAND geri --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "geri ${PROJECT_VERSION}" LABELS cli)
 
+# cmake --install: binary, man page, README, licence and docs (cli/install.cmake). Not in the
+# sanitized or fuzzing builds, which write no man page.
+if(NOT GERI_SANITIZE AND NOT GERI_FUZZ)
+  add_test(NAME cli.install COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CLI_OUT}/install
+                                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.cmake)
+  set_tests_properties(cli.install PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "install: all checks passed")
+endif()
+
 add_test(NAME cli.help COMMAND geri render --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--spp" LABELS cli)
 
