@@ -15,6 +15,7 @@ add_executable(geri_tests
   test_sequence.cpp
   test_gltf.cpp
   test_gltf_materials.cpp
+  test_exr_header.cpp
   test_render_limits.cpp
   test_hostile_input.cpp
   test_curves.cpp
@@ -42,10 +43,13 @@ add_executable(geri_tests
 target_link_libraries(geri_tests PRIVATE geri_renderer geri_imageio geri_compare geri_animation geri_geometry_internal geri_scene_internal geri_compare_internal doctest::doctest OpenImageIO::OpenImageIO)
 target_include_directories(geri_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
-                                              GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                              GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              GERI_BINARY="$<TARGET_FILE:geri>" GERI_VERSION="${PROJECT_VERSION}")
+# exr_header runs the geri binary.
+add_dependencies(geri_tests geri)
 geri_target_defaults(geri_tests)
 
-foreach(suite transform mesh_ops halfedge_mesh mesh_io mesh_files scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf gltf_materials render_limits hostile_input gltf_compressed curves patches reconstruct geometry_cache vertex_colors)
+foreach(suite transform mesh_ops halfedge_mesh mesh_io mesh_files scene_loader camera phong ray_offset render_analytic image_output textures compare flip subdivide butterfly mesh_write pipeline surface_compare simplify curvature displace animation sequence gltf gltf_materials exr_header render_limits hostile_input gltf_compressed curves patches reconstruct geometry_cache vertex_colors)
   add_test(NAME unit.${suite} COMMAND geri_tests --test-suite=${suite} --no-version)
   set_tests_properties(unit.${suite} PROPERTIES LABELS unit)
 endforeach()

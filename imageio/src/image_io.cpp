@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <cerrno>
+#include <cstdlib>
 #include <signal.h>
 #include <unistd.h>
 
@@ -69,7 +70,8 @@ void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec,
 
 }  // namespace
 
-void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType) {
+void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType, const ExrFrameHeader& header,
+              const std::string& software) {
   const OIIO::TypeDesc colourType = pixelType == ExrPixelType::Half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
   OIIO::ImageSpec spec(image.width, image.height, int(image.channelCount()), colourType);
   spec.channelnames = image.channelNames;
@@ -82,7 +84,27 @@ void writeExr(const Image& image, const std::string& path, ExrPixelType pixelTyp
         spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
   }
   spec.attribute("compression", "zip");
-  spec.attribute("Software", "geri");
+  spec.attribute("Software", software);
+  if (header.hasCamera) {
+    // Imath's matrices act on row vectors (p′ = p·M): the transpose of ours.
+    auto imath = [](const std::array<double, 16>& m) {
+      std::array<float, 16> t{};
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) t[size_t(4 * j + i)] = float(m[size_t(4 * i + j)]);
+      return t;
+    };
+    const std::array<float, 16> toCamera = imath(header.worldToCamera), toNdc = imath(header.worldToNdc);
+    spec.attribute("worldtocamera", OIIO::TypeMatrix, toCamera.data());  // written as worldToCamera
+    spec.attribute("worldtoNDC", OIIO::TypeMatrix, toNdc.data());        // written as worldToNDC
+  }
+  if (header.renderSeconds >= 0) spec.attribute("renderTimeSeconds", float(header.renderSeconds));
+  if (header.samplesPerPixel > 0) {
+    spec.attribute("geri:samplesPerPixel", header.samplesPerPixel);
+    spec.attribute("geri:seed", std::to_string(header.seed));  // 64 bits: no EXR integer type holds it
+    spec.attribute("geri:frame", header.frame);
+    spec.attribute("geri:frameTime", float(header.frameSeconds));
+    if (!header.sceneHash.empty()) spec.attribute("geri:sceneHash", header.sceneHash);
+  }
   if (pixelType != ExrPixelType::Half) {
     writeAtomically(path, spec,
                     [&](OIIO::ImageOutput& out) { return out.write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()); });
@@ -107,6 +129,43 @@ void writeExr(const Image& image, const std::string& path, ExrPixelType pixelTyp
     }
     return true;
   });
+}
+
+ExrFrameHeader readExrFrameHeader(const std::string& path, std::string* software) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError({path, 0, 0, ""}, "cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ExrFrameHeader h;
+  auto matrix = [&](const char* name, std::array<double, 16>& m) {
+    const OIIO::ParamValue* p = spec.find_attribute(name, OIIO::TypeMatrix);
+    if (!p) return false;
+    const float* t = static_cast<const float*>(p->data());
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m[size_t(4 * i + j)] = t[4 * j + i];  // Imath's row vectors: transposed
+    return true;
+  };
+  h.hasCamera = matrix("worldtocamera", h.worldToCamera) && matrix("worldtoNDC", h.worldToNdc);
+  h.renderSeconds = spec.get_float_attribute("renderTimeSeconds", -1.0f);
+  h.samplesPerPixel = spec.get_int_attribute("geri:samplesPerPixel", 0);
+  const std::string seed = spec.get_string_attribute("geri:seed");
+  h.seed = seed.empty() ? 0 : std::strtoull(seed.c_str(), nullptr, 10);
+  h.frame = spec.get_int_attribute("geri:frame", 0);
+  h.frameSeconds = spec.get_float_attribute("geri:frameTime", 0.0f);
+  h.sceneHash = spec.get_string_attribute("geri:sceneHash");
+  if (software) *software = spec.get_string_attribute("Software");
+  in->close();
+  return h;
+}
+
+std::string exrSceneHash(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    OIIO::geterror();  // clear it: a missing or foreign file simply has no hash
+    return "";
+  }
+  const std::string hash = in->spec().get_string_attribute("geri:sceneHash");
+  in->close();
+  return hash;
 }
 
 std::vector<ImageTemporary> imageTemporaries(const std::string& path) {

@@ -38,6 +38,27 @@ void PerspectiveCamera::generateRay(float filmX, float filmY, float lensU, float
   direction = normalize(focus - origin);
 }
 
+std::array<double, 16> PerspectiveCamera::worldToCamera() const {
+  auto row = [&](const Vec3f& axis) {
+    return std::array<double, 4>{axis.x, axis.y, axis.z, -(double(axis.x) * position_.x + double(axis.y) * position_.y +
+                                                            double(axis.z) * position_.z)};
+  };
+  const auto x = row(right_), y = row(up_), z = row(forward_);
+  return {x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3], z[0], z[1], z[2], z[3], 0, 0, 0, 1};
+}
+
+std::array<double, 16> PerspectiveCamera::worldToNdc() const {
+  // ndc.x = (1 + x/(z·tan½fov_x))/2, ndc.y = (1 − y/(z·tan½fov_y))/2, as project() places pixels.
+  const double hw = halfWidth_, hh = halfHeight_;
+  const std::array<double, 16> ndcFromCamera{0.5 / hw, 0, 0.5, 0, 0, -0.5 / hh, 0.5, 0, 0, 0, 0, 1, 0, 0, 1, 0};
+  const std::array<double, 16> c = worldToCamera();
+  std::array<double, 16> m{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) m[size_t(4 * i + j)] += ndcFromCamera[size_t(4 * i + k)] * c[size_t(4 * k + j)];
+  return m;
+}
+
 bool PerspectiveCamera::project(const Vec3f& p, float& filmX, float& filmY) const {
   const Vec3f d = p - position_;
   const float z = dot(d, forward_);

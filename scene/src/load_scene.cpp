@@ -11,8 +11,12 @@
 #include "sections/render_section.h"
 #include "sections/scene_file.h"
 
+#include <xxhash.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <sstream>
 
 namespace geri {
@@ -131,6 +135,7 @@ class SceneLoader {
       include.path = file_.resolve(fileNode.nonEmptyString());
       std::error_code ec;
       if (!fs::is_regular_file(include.path, ec)) fileNode.fail("glTF file \"" + include.path + "\" does not exist or is not a file");
+      scene.sourceFiles.push_back(include.path);
       importGltf(include, scene);
     }
   }
@@ -147,7 +152,44 @@ class SceneLoader {
 }  // namespace
 
 Scene loadSceneFromText(const std::string& text, const std::string& path, const SceneOptions& options) {
-  return SceneLoader(text, path, options).load();
+  Scene scene = SceneLoader(text, path, options).load();
+  scene.sceneTextHash = XXH3_64bits(text.data(), text.size());
+  return scene;
+}
+
+std::string sceneInputsHash(const Scene& scene) {
+  XXH3_state_t* state = XXH3_createState();
+  if (!state) throw std::bad_alloc();
+  XXH3_64bits_reset(state);
+  XXH3_64bits_update(state, &scene.sceneTextHash, sizeof scene.sceneTextHash);
+  std::vector<std::string> files = scene.sourceFiles;
+  for (const Texture& t : scene.textures) files.push_back(t.path);
+  std::vector<char> buffer(1 << 20);
+  for (const std::string& file : files) {
+    std::ifstream in(file, std::ios::binary);
+    uint64_t length = 0;
+    XXH3_state_t* fileState = XXH3_createState();
+    if (!fileState) throw std::bad_alloc();
+    XXH3_64bits_reset(fileState);
+    while (true) {
+      in.read(buffer.data(), std::streamsize(buffer.size()));
+      const std::streamsize got = in.gcount();
+      if (got > 0) {
+        XXH3_64bits_update(fileState, buffer.data(), size_t(got));
+        length += uint64_t(got);
+      }
+      if (!in) break;  // the end of the file, or one that cannot be read
+    }
+    const uint64_t digest = XXH3_64bits_digest(fileState);
+    XXH3_freeState(fileState);
+    XXH3_64bits_update(state, &length, sizeof length);
+    XXH3_64bits_update(state, &digest, sizeof digest);
+  }
+  const uint64_t hash = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
 }
 
 Scene loadScene(const std::string& path, const SceneOptions& options) {

@@ -6,6 +6,7 @@
 #include "geri/core/error.h"
 #include "geri/imageio/image_io.h"
 #include "geri/imageio/textures.h"
+#include "geri/renderer/camera.h"
 #include "geri/renderer/render.h"
 #include "geri/scene/frame.h"
 #include "geri/scene/load_scene.h"
@@ -20,6 +21,24 @@
 namespace geri::cli {
 
 namespace {
+
+// What the frame's EXR header records of how it was made; the camera at the frame's time (the
+// shutter's opening under motion blur).
+ExrFrameHeader frameHeader(const Scene& scene, int frame, double renderSeconds, const std::string& sceneHash) {
+  const RenderSettings& rs = scene.render;
+  ExrFrameHeader h;
+  h.frameSeconds = frameTime(rs, frame) + double(rs.shutterOpen) / rs.fps;
+  const PerspectiveCamera camera(cameraAt(scene, h.frameSeconds), rs.width, rs.height);
+  h.hasCamera = true;
+  h.worldToCamera = camera.worldToCamera();
+  h.worldToNdc = camera.worldToNdc();
+  h.renderSeconds = renderSeconds;
+  h.samplesPerPixel = rs.spp;
+  h.seed = rs.seed;
+  h.frame = frame;
+  h.sceneHash = sceneHash;
+  return h;
+}
 
 // The exit of an interrupted render: 128 + the signal, as a shell reports a process it ended.
 int interrupted(int sig, size_t framesDone, size_t frames) {
@@ -52,9 +71,11 @@ int runRender(const RenderArguments& args) {
   if (!scene.textures.empty()) textures = std::make_unique<ImageTextures>(scene.textures);
 
   // The frames to render: all of the range, or with --resume those without a finished file
-  // (files are written under a temporary name and renamed, so one that exists is complete).
+  // (files are written under a temporary name and renamed, so one that exists is complete) and,
+  // with --rerender-stale, those whose header says they were made from another scene or build.
+  const std::string sceneHash = frameSceneHash(scene);
   const FrameRange& range = scene.render.frames;
-  std::vector<int> frames;
+  std::vector<int> frames, stale;
   size_t skipped = 0;
   for (const int k : framesOf(range)) {
     if (args.resume) {
@@ -62,11 +83,21 @@ int runRender(const RenderArguments& args) {
       if (!scene.render.preview.empty()) removeStaleTemporaries(framePath(scene.render.preview, k));
     }
     const bool done = args.resume && frameComplete(scene.render, k);
-    if (done) ++skipped;
+    const bool isStale = done && exrSceneHash(framePath(scene.render.output, k)) != sceneHash;
+    if (isStale) stale.push_back(k);
+    if (done && !(isStale && args.rerenderStale)) ++skipped;
     else frames.push_back(k);
   }
   if (skipped && !args.quiet)
     std::fprintf(stderr, "geri: --resume: %zu of %d frames are already rendered\n", skipped, range.count());
+  if (!stale.empty())
+    std::fprintf(stderr,
+                 args.rerenderStale
+                     ? "geri: --resume: frames %s were rendered from another scene or build (geri:sceneHash differs): "
+                       "rendering them again\n"
+                     : "geri: warning: --resume: frames %s were rendered from another scene or build (geri:sceneHash "
+                       "differs); kept: --rerender-stale renders them again\n",
+                 compactRanges(stale).c_str());
 
   ProgressReporter progress("render", ProgressReporter::styleFor(args.quiet));
   // From here on the first SIGINT or SIGTERM stops the render between tiles, or after the file
@@ -105,6 +136,8 @@ int runRender(const RenderArguments& args) {
       progress.finish();
       return interrupted(interrupt.signal(), framesDone, frames.size());
     }
+    const ExrFrameHeader header =
+        frameHeader(scene, frame, std::chrono::duration<double>(Clock::now() - frameStart).count(), sceneHash);
     const Image& image = *rendered;
     const std::string output = framePath(scene.render.output, frame);
     if (stats.nonFiniteSamples > 0) {
@@ -122,7 +155,7 @@ int runRender(const RenderArguments& args) {
     // the first frame rendered.
     std::vector<std::string> written;
     try {
-      writeExr(image, output, scene.render.pixelType);
+      writeExr(image, output, scene.render.pixelType, header, softwareName());
       written.push_back(output);
       if (!preview.empty()) {
         writePreview(image, preview);
@@ -173,6 +206,8 @@ std::function<int()> addRenderCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--frame", args->frame, "Render this frame only")->check(CLI::Range(0, 9999999))->excludes("--frames");
   cmd->add_flag("--resume", args->resume, "Skip frames whose output already exists");
+  cmd->add_flag("--rerender-stale", args->rerenderStale,
+                "With --resume, render again the frames made from another scene or build (their header's geri:sceneHash)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or summary output");
   return [args] { return runRender(*args); };
 }

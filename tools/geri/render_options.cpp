@@ -4,10 +4,15 @@
 
 #include "geri/core/error.h"
 #include "geri/scene/frame.h"
+#include "geri/scene/load_scene.h"
+
+#include <xxhash.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 
@@ -125,6 +130,19 @@ std::string geometryCacheFolder(const RenderArguments& args, const std::string& 
   const char* env = std::getenv("GERI_GEOMETRY_CACHE");
   if (env && *env) return env;
   return fallback;
+}
+
+std::string softwareName() { return std::string("geri ") + GERI_VERSION; }
+
+std::string frameSceneHash(const Scene& scene) {
+  // The build is the executable itself: another build of geri may render other pixels.
+  std::ifstream exe("/proc/self/exe", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(exe)), std::istreambuf_iterator<char>());
+  const std::string inputs = sceneInputsHash(scene) + " " + softwareName();
+  const uint64_t hash = XXH3_64bits_withSeed(inputs.data(), inputs.size(), XXH3_64bits(bytes.data(), bytes.size()));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
 }
 
 std::vector<int> framesOf(const FrameRange& range) {

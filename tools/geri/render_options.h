@@ -24,6 +24,7 @@ struct RenderArguments {
   std::string frames;
   std::string geometryCache;
   bool resume = false;
+  bool rerenderStale = false;
   bool strict = false;
   bool quiet = false;
 };
@@ -54,6 +55,13 @@ std::vector<int> framesOf(const FrameRange& range);
 // Whether frame `frame` is complete: its output (and preview, if any) exists. Files are written
 // under a temporary name and renamed, so one that exists is whole.
 bool frameComplete(const RenderSettings& render, int frame);
+
+// "geri 0.1.0": the Software of the files geri writes.
+std::string softwareName();
+
+// The geri:sceneHash of frames rendered from `scene` by this build: sceneInputsHash() (the
+// scene and the files it names) and the running executable's bytes, XXH3, 16 hex digits.
+std::string frameSceneHash(const Scene& scene);
 
 // "0-3, 6, 9-11": sorted numbers as ranges of numbers `step` apart, joined by `separator`.
 std::string compactRanges(const std::vector<int>& numbers, int step = 1, const std::string& separator = ", ");

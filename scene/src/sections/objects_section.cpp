@@ -63,9 +63,11 @@ class ObjectsReader {
       PointCloud cloud;
       if (auto m = o.optional("mesh")) {
         meshPath = file_.resolve(m->nonEmptyString());
+        scene.sourceFiles.push_back(meshPath);
         source = &meshFile(*m, meshPath, scene.warnings);
       } else if (auto p = o.optional("points")) {
         meshPath = file_.resolve(p->nonEmptyString());
+        scene.sourceFiles.push_back(meshPath);
         cloud = pointsFile(*p, meshPath);
       } else {
         source = readShape(o.get("shape"), object, shapeMesh);
@@ -79,6 +81,8 @@ class ObjectsReader {
         if (object.kind == ShapeKind::Curve && g->size() > 0) g->fail("a curve takes no geometry operations");
         for (size_t k = 0; k < g->size(); ++k) {
           ops.push_back(readGeometryOp(g->element(k)));
+          if (const auto* displace = std::get_if<DisplaceOp>(&ops.back()))
+            if (!displace->options.texturePath.empty()) scene.sourceFiles.push_back(displace->options.texturePath);
           if (std::holds_alternative<ReconstructOp>(ops.back()) && (k > 0 || !o.has("points")))
             g->element(k).fail("reconstruct makes a surface from \"points\": it must be the first op of an object "
                                "given by \"points\", not of one with a mesh or shape");

@@ -7,15 +7,41 @@
 #include "geri/core/image.h"
 #include "geri/core/pixel_type.h"
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace geri {
 
+// What a rendered frame's EXR header says of how it was made: OpenEXR's standard attributes
+// where there is one (worldToCamera, worldToNDC), pbrt-v4's renderTimeSeconds, and `geri:` keys
+// for the rest (docs/scene-format.md, "Output").
+struct ExrFrameHeader {
+  bool hasCamera = false;
+  std::array<double, 16> worldToCamera{}, worldToNdc{};  // row-major, for column vectors (p′ = M·p)
+  double renderSeconds = -1;                            // negative: not written
+  int samplesPerPixel = 0;                              // 0: not written, nor the keys below
+  uint64_t seed = 0;
+  int frame = 0;
+  double frameSeconds = 0;  // the frame's time in the animation
+  std::string sceneHash;    // of the scene, the files it names and the build (16 hex digits)
+};
+
 // Writes all channels of `image` as a scanline OpenEXR (ZIP compressed). Colour and normal
 // channels take `pixelType`; Z and objectId are always 32-bit float (half cannot hold depth
-// or ids above 2048 exactly). Creates missing parent folders. Throws RuntimeError on failure.
-void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType);
+// or ids above 2048 exactly). `software` is the Software attribute ("geri 0.1.0"). Creates
+// missing parent folders. Throws RuntimeError on failure.
+void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType,
+              const ExrFrameHeader& header = {}, const std::string& software = "geri");
+
+// The header writeExr() wrote at `path`, as far as the file has it (fields it lacks keep their
+// defaults: hasCamera false, samplesPerPixel 0, sceneHash ""); also the Software attribute.
+// Throws InputError when the file cannot be read as an image.
+ExrFrameHeader readExrFrameHeader(const std::string& path, std::string* software = nullptr);
+
+// The geri:sceneHash of the EXR at `path` ("" when it has none or cannot be read).
+std::string exrSceneHash(const std::string& path);
 
 // Every image is written to a hidden temporary beside its path, ".<stem>.tmp<pid>@<host><ext>",
 // and renamed into place when complete.

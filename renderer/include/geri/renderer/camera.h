@@ -5,6 +5,8 @@
 #include "geri/core/vec.h"
 #include "geri/scene/scene.h"
 
+#include <array>
+
 namespace geri {
 
 class PerspectiveCamera {
@@ -35,6 +37,14 @@ class PerspectiveCamera {
 
   // The film position of world point p; false when p is not in front of the camera.
   bool project(const Vec3f& p, float& filmX, float& filmY) const;
+
+  // The camera's matrices, row-major, for column vectors (p′ = M·p), as the EXR header's
+  // worldToCamera and worldToNDC give them (docs/scene-format.md, Output): camera space has x to
+  // the image's right, y up and z along the view (left-handed, as pbrt-v4's); NDC is the image
+  // from (0, 0) at its top-left corner to (1, 1) at its bottom-right, after dividing by w (the
+  // depth), with z/w = 1/depth. A thin lens projects as its pinhole at the lens centre.
+  std::array<double, 16> worldToCamera() const;
+  std::array<double, 16> worldToNdc() const;
 
   const Vec3f& position() const { return position_; }
   const Vec3f& forward() const { return forward_; }

@@ -29,6 +29,13 @@ Scene loadScene(const std::string& path, const SceneOptions& options = {});
 // As loadScene, from text in memory; `path` names it in messages and anchors relative paths.
 Scene loadSceneFromText(const std::string& text, const std::string& path, const SceneOptions& options = {});
 
+// An XXH3 of what `scene` was made from: the scene text, then the bytes of every file it names
+// — includes, meshes, point clouds, displacement and material textures — in reading order, each
+// with its length (not its path: the same scene from another folder hashes the same). Files
+// those files name in turn (an OBJ's MTL, a .gltf's external buffers) are not read again here.
+// A file that cannot be read counts as empty. 16 lower-case hex digits.
+std::string sceneInputsHash(const Scene& scene);
+
 // Only the scene's "render" block (the top-level keys checked, the objects neither read nor
 // run through the geometry stage): for tools that need the output names and frames of a
 // sequence at once, such as `geri farm status`.

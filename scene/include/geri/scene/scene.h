@@ -172,6 +172,11 @@ struct Scene {
   std::vector<MaterialMotion> materialMotions;
   bool animated() const;
   std::vector<std::string> warnings;  // repairs made on load (e.g. degenerate faces dropped)
+  // What the scene was read from, for sceneInputsHash() (load_scene.h): the scene text's XXH3
+  // and the files it names, in reading order (includes, meshes, point clouds, displacement
+  // textures; material textures are `textures`).
+  uint64_t sceneTextHash = 0;
+  std::vector<std::string> sourceFiles;
   struct GeometryStage {
     std::string object;
     StageReport report;
