@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # geri farm on a real Slurm: a one-node cluster (munged, slurmctld, slurmd on loopback, all
 # state in a temporary folder) renders an 8-frame sequence as a 4-task job array; every frame
-# must equal a single-process render of the same frames bit for bit (the files differ only in
-# OpenEXR's capDate header); a task killed mid-run is re-submitted and only its missing frame is
+# must equal a single-process render of the same frames bit for bit (every pixel, and the header
+# but for the time of writing and the render time); a task killed mid-run is re-submitted and only its missing frame is
 # rendered again; the geometry stage runs once (at submission), and every task reads its result
 # from the cache. Installs slurm-wlm and munge when missing. Exits 77 (ctest: skipped), saying
 # why, only where Slurm cannot be installed or started here.
@@ -180,23 +180,21 @@ out=$state/out
 cache=$out/.geri-farm/cache
 start_time=$SECONDS
 
-# Equal files but for OpenEXR's capDate header value (the time of writing, 19 characters).
-same_but_date() {
-  cmp -s "$1" "$2" && return 0
-  local at
-  at=$(grep -boa 'capDate' "$1" | head -1 | cut -d: -f1)
-  [ -n "$at" ] || return 1
-  # name\0 "string"\0 size(4 bytes) value: the value starts 7 + 1 + 7 + 4 bytes after the name.
-  local first=$((at + 19 + 1)) last=$((at + 19 + 19))  # cmp -l counts from 1
-  [ "$(stat -c %s "$1")" = "$(stat -c %s "$2")" ] || return 1
-  { cmp -l "$1" "$2" || true; } | awk -v a="$first" -v b="$last" '$1 < a || $1 > b { bad = 1 } END { exit bad }'
+# The same frame: every pixel value equal (geri diff's largest difference 0), and the header
+# equal but for when it was written (capDate) and how long the frame took (renderTimeSeconds).
+same_frame() {
+  "$geri" diff "$1" "$2" --metric max --threshold 0 >/dev/null 2>&1 || return 1
+  local header_a header_b
+  header_a=$(iinfo -v "$1" | grep -v -E 'DateTime|renderTimeSeconds' | sed "s|$1||")
+  header_b=$(iinfo -v "$2" | grep -v -E 'DateTime|renderTimeSeconds' | sed "s|$2||")
+  [ "$header_a" = "$header_b" ]
 }
 
 check_all_frames() {
   for k in 0 1 2 3 4 5 6 7; do
     f=$(printf 'f.%04d.exr' "$k")
     [ -f "$out/$f" ] || fail "$1: frame $k is missing"
-    same_but_date "$out/$f" "$state/reference/$f" || fail "$1: frame $k differs from the single-process render"
+    same_frame "$out/$f" "$state/reference/$f" || fail "$1: frame $k differs from the single-process render"
   done
 }
 
@@ -217,7 +215,7 @@ submit() {
 
 # The reference: one process, all frames, no cache.
 "$geri" render "$scene" --frames 0-7 -o "$state/reference/f.####.exr" "${render_options[@]}" -q
-same_but_date "$state/reference/f.0000.exr" "$state/reference/f.0001.exr" && fail "frames 0 and 1 are equal: nothing moves"
+same_frame "$state/reference/f.0000.exr" "$state/reference/f.0001.exr" && fail "frames 0 and 1 are equal: nothing moves"
 
 # 1. The whole sequence as 4 array tasks of 2 frames.
 job=$(submit 2>"$state/submit1.err") || { cat "$state/submit1.err"; fail "the first submission failed"; }
