@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <new>
 #include <regex>
 #include <string>
 
@@ -135,11 +135,21 @@ std::string geometryCacheFolder(const RenderArguments& args, const std::string& 
 std::string softwareName() { return std::string("geri ") + GERI_VERSION; }
 
 std::string frameSceneHash(const Scene& scene) {
-  // The build is the executable itself: another build of geri may render other pixels.
+  // The build is the executable itself: another build of geri may render other pixels. Read in
+  // blocks into a streaming hash (a sanitizer build's executable is some hundred megabytes).
+  XXH3_state_t* state = XXH3_createState();
+  if (!state) throw std::bad_alloc();
+  XXH3_64bits_reset(state);
   std::ifstream exe("/proc/self/exe", std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(exe)), std::istreambuf_iterator<char>());
+  std::vector<char> block(1 << 20);
+  while (exe) {
+    exe.read(block.data(), std::streamsize(block.size()));
+    if (exe.gcount() > 0) XXH3_64bits_update(state, block.data(), size_t(exe.gcount()));
+  }
+  const uint64_t build = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
   const std::string inputs = sceneInputsHash(scene) + " " + softwareName();
-  const uint64_t hash = XXH3_64bits_withSeed(inputs.data(), inputs.size(), XXH3_64bits(bytes.data(), bytes.size()));
+  const uint64_t hash = XXH3_64bits_withSeed(inputs.data(), inputs.size(), build);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
   return hex;
