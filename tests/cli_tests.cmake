@@ -10,6 +10,7 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "geri ${PROJ
 # sanitized or fuzzing builds, which write no man page.
 if(NOT GERI_SANITIZE AND NOT GERI_FUZZ)
   add_test(NAME cli.install COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CLI_OUT}/install
+                                    -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/render/scenes/point_light.json
                                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.cmake)
   set_tests_properties(cli.install PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "install: all checks passed")
 endif()
@@ -181,3 +182,9 @@ set_tests_properties(cli.scene-schema PROPERTIES LABELS cli PASS_REGULAR_EXPRESS
 # bad input refused (exit 2 for usage, 1 for bad files, nothing written).
 add_test(NAME cli.warp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/warp.sh $<TARGET_FILE:geri> ${CLI_OUT}/warp)
 set_tests_properties(cli.warp PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "warp: all checks passed")
+
+# OpenImageIO is loaded on first need only: not by an EXR-only render or --version, by one with
+# a preview; a missing or foreign module is refused with one message before any output.
+add_test(NAME cli.image-module COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/image_module.sh $<TARGET_FILE:geri>
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/render/scenes/point_light.json ${CLI_OUT}/image-module)
+set_tests_properties(cli.image-module PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "image module: all checks passed")

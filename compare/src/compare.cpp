@@ -2,9 +2,8 @@
 
 #include "geri/core/error.h"
 #include "geri/core/srgb.h"
+#include "oiio_module.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,29 +57,20 @@ std::vector<float> gatherChannels(const ComparedImage& source, const std::vector
 
 ErrorFigures figuresFor(const std::vector<float>& ref, const std::vector<float>& tst, int width, int height,
                         int channelCount, int channel, double pixelThreshold) {
-  // OpenImageIO computes mean, RMS, PSNR, maximum and threshold counts; relative MSE is ours.
-  const OIIO::ImageSpec spec(width, height, channelCount, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf a(spec, const_cast<float*>(ref.data()));
-  OIIO::ImageBuf b(spec, const_cast<float*>(tst.data()));
-  OIIO::ROI roi(0, width, 0, height, 0, 1, channel < 0 ? 0 : channel, channel < 0 ? channelCount : channel + 1);
-  // The warning count is the pixels over the threshold; `error` also flags failures, so the
-  // failure threshold is set out of reach and only a message from OpenImageIO means trouble.
-  const OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(
-      a, b, std::numeric_limits<float>::max(), float(pixelThreshold), roi);
-  if (r.error) {
-    const std::string why = OIIO::geterror();
-    if (!why.empty()) throw RuntimeError("image comparison failed: " + why);
-  }
-  ErrorFigures f;
-  f.meanAbsoluteError = r.meanerror;
-  f.rmse = r.rms_error;
-  f.psnr = r.rms_error > 0 ? 20.0 * std::log10(1.0 / r.rms_error) : std::numeric_limits<double>::infinity();
-  f.maxError = r.maxerror;
-  f.maxX = r.maxx;
-  f.maxY = r.maxy;
-  f.fractionOver = double(r.nwarn) / (double(width) * double(height));
-  const size_t pixels = size_t(width) * size_t(height);
+  // OpenImageIO computes mean, RMS, maximum and threshold counts (in the OpenImageIO module,
+  // loaded here when it is not yet); PSNR and relative MSE are ours.
   const int c0 = channel < 0 ? 0 : channel, c1 = channel < 0 ? channelCount : channel + 1;
+  const detail::ImageComparison r = detail::oiioModule().compareImages(ref.data(), tst.data(), width, height,
+                                                                       channelCount, c0, c1, float(pixelThreshold));
+  ErrorFigures f;
+  f.meanAbsoluteError = r.meanError;
+  f.rmse = r.rmsError;
+  f.psnr = r.rmsError > 0 ? 20.0 * std::log10(1.0 / r.rmsError) : std::numeric_limits<double>::infinity();
+  f.maxError = r.maxError;
+  f.maxX = r.maxX;
+  f.maxY = r.maxY;
+  f.fractionOver = double(r.overThreshold) / (double(width) * double(height));
+  const size_t pixels = size_t(width) * size_t(height);
   double relative = 0;
   for (size_t p = 0; p < pixels; ++p)
     for (int c = c0; c < c1; ++c) {

@@ -1,13 +1,10 @@
 #include "geri/imageio/image_io.h"
 
-#include "geri/core/builtin_aovs.h"
+#include "atomic_file.h"
 #include "geri/core/error.h"
 #include "geri/core/srgb.h"
 #include "geri/imageio/image_reader.h"
-#include "write_atomically.h"
-
-#include <Imath/half.h>
-#include <OpenImageIO/imageio.h>
+#include "oiio_module.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,188 +21,6 @@
 namespace geri {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// This machine's name up to its first dot, as it goes into temporary names.
-std::string shortHostName() {
-  char host[256] = "";
-  if (::gethostname(host, sizeof host - 1) != 0) return "";
-  std::string name = host;
-  return name.substr(0, name.find('.'));
-}
-
-// A temporary name beside `path` that keeps its extension (OpenImageIO picks the format by it):
-// ".<stem>.tmp<pid>@<host><ext>". The host tells which machine may judge whether the writer
-// still runs, when several write into one shared folder.
-fs::path temporaryBeside(const fs::path& path) {
-  const std::string host = shortHostName();
-  fs::path tmp = path.parent_path() /
-                 ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + (host.empty() ? "" : "@" + host));
-  tmp += path.extension();
-  return tmp;
-}
-
-}  // namespace
-
-namespace detail {
-
-void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec,
-                     const std::function<bool(OIIO::ImageOutput&)>& writePixels) {
-  const fs::path target(path);
-  std::error_code ec;
-  if (!target.parent_path().empty()) fs::create_directories(target.parent_path(), ec);
-  if (ec) throw RuntimeError(path + ": cannot create folder " + target.parent_path().string() + ": " + ec.message());
-  const fs::path tmp = temporaryBeside(target);
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) throw RuntimeError(path + ": no image writer for this file type (" + OIIO::geterror() + ")");
-  bool ok = out->open(tmp.string(), spec) && writePixels(*out) && out->close();
-  if (!ok) {
-    const std::string why = out->geterror();
-    out.reset();
-    fs::remove(tmp, ec);
-    throw RuntimeError(path + ": cannot write image: " + why);
-  }
-  out.reset();
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RuntimeError(path + ": cannot move the finished image into place: " + ec.message());
-  }
-}
-
-}  // namespace detail
-
-using detail::writeAtomically;
-
-void writeExr(const Image& image, const std::string& path, ExrPixelType pixelType, const ExrFrameHeader& header,
-              const std::string& software) {
-  const OIIO::TypeDesc colourType = pixelType == ExrPixelType::Half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
-  OIIO::ImageSpec spec(image.width, image.height, int(image.channelCount()), colourType);
-  spec.channelnames = image.channelNames;
-  // A crop's pixels are its data window; the display window is the whole frame's.
-  spec.x = image.originX;
-  spec.y = image.originY;
-  spec.full_x = spec.full_y = 0;
-  spec.full_width = image.fullWidth();
-  spec.full_height = image.fullHeight();
-  spec.alpha_channel = image.channelIndex("A");
-  spec.z_channel = image.channelIndex("Z");
-  if (pixelType == ExrPixelType::Half) {
-    spec.channelformats.assign(image.channelCount(), OIIO::TypeDesc::HALF);
-    for (size_t c = 0; c < image.channelCount(); ++c)
-      if (alwaysFloatChannel(image.channelNames[c])) spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
-  }
-  spec.attribute("compression", "zip");
-  spec.attribute("Software", software);
-  if (header.hasCamera) {
-    // Imath's matrices act on row vectors (p′ = p·M): the transpose of ours.
-    auto imath = [](const std::array<double, 16>& m) {
-      std::array<float, 16> t{};
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) t[size_t(4 * j + i)] = float(m[size_t(4 * i + j)]);
-      return t;
-    };
-    const std::array<float, 16> toCamera = imath(header.worldToCamera), toNdc = imath(header.worldToNdc);
-    spec.attribute("worldtocamera", OIIO::TypeMatrix, toCamera.data());  // written as worldToCamera
-    spec.attribute("worldtoNDC", OIIO::TypeMatrix, toNdc.data());        // written as worldToNDC
-  }
-  if (header.renderSeconds >= 0) spec.attribute("renderTimeSeconds", float(header.renderSeconds));
-  if (header.samplesPerPixel > 0) {
-    spec.attribute("geri:samplesPerPixel", header.samplesPerPixel);
-    spec.attribute("geri:seed", std::to_string(header.seed));  // 64 bits: no EXR integer type holds it
-    spec.attribute("geri:frame", header.frame);
-    spec.attribute("geri:frameTime", float(header.frameSeconds));
-    if (!header.sceneHash.empty()) spec.attribute("geri:sceneHash", header.sceneHash);
-  }
-  for (const auto& [name, value] : header.stringAttributes) spec.attribute(name, value);
-  if (pixelType != ExrPixelType::Half) {
-    writeAtomically(path, spec,
-                    [&](OIIO::ImageOutput& out) { return out.write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()); });
-    return;
-  }
-  // Half's largest finite value is 65504: brighter values are held there rather than written as
-  // infinity (a firefly, not a hole in every later operation on the image). A band of rows at a
-  // time is converted here into the file's own layout — half channels as half (Imath's rounding,
-  // to nearest even), the others float — so that OpenImageIO writes it as it is, and a large
-  // image is never copied whole.
-  constexpr float kHalfMax = 65504.0f;
-  constexpr int kBand = 64;
-  const size_t channels = image.channelCount();
-  std::vector<uint8_t> halfChannel(channels);
-  size_t pixelBytes = 0;
-  for (size_t c = 0; c < channels; ++c) {
-    halfChannel[c] = spec.channelformats[c] == OIIO::TypeDesc::HALF;
-    pixelBytes += halfChannel[c] ? 2 : 4;
-  }
-  const size_t rowBytes = size_t(image.width) * pixelBytes;
-  writeAtomically(path, spec, [&](OIIO::ImageOutput& out) {
-    std::vector<unsigned char> band(rowBytes * kBand);
-    for (int y0 = 0; y0 < image.height; y0 += kBand) {
-      const int y1 = std::min(image.height, y0 + kBand);
-      const float* from = image.pixels.data() + size_t(y0) * size_t(image.width) * channels;
-      unsigned char* to = band.data();
-      for (size_t p = 0, pixels = size_t(y1 - y0) * size_t(image.width); p < pixels; ++p)
-        for (size_t c = 0; c < channels; ++c, ++from) {
-          if (halfChannel[c]) {
-            const uint16_t bits = Imath::half(std::clamp(*from, -kHalfMax, kHalfMax)).bits();
-            std::memcpy(to, &bits, 2);
-            to += 2;
-          } else {
-            std::memcpy(to, from, 4);
-            to += 4;
-          }
-        }
-      if (!out.write_scanlines(image.originY + y0, image.originY + y1, 0, OIIO::TypeUnknown, band.data()))
-        return false;
-    }
-    return true;
-  });
-}
-
-ExrFrameHeader readExrFrameHeader(const std::string& path, std::string* software) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError({path, 0, 0, ""}, "cannot read the image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  ExrFrameHeader h;
-  auto matrix = [&](const char* name, std::array<double, 16>& m) {
-    const OIIO::ParamValue* p = spec.find_attribute(name, OIIO::TypeMatrix);
-    if (!p) return false;
-    const float* t = static_cast<const float*>(p->data());
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) m[size_t(4 * i + j)] = t[4 * j + i];  // Imath's row vectors: transposed
-    return true;
-  };
-  h.hasCamera = matrix("worldtocamera", h.worldToCamera) && matrix("worldtoNDC", h.worldToNdc);
-  h.renderSeconds = spec.get_float_attribute("renderTimeSeconds", -1.0f);
-  h.samplesPerPixel = spec.get_int_attribute("geri:samplesPerPixel", 0);
-  const std::string seed = spec.get_string_attribute("geri:seed");
-  h.seed = seed.empty() ? 0 : std::strtoull(seed.c_str(), nullptr, 10);
-  h.frame = spec.get_int_attribute("geri:frame", 0);
-  h.frameSeconds = spec.get_float_attribute("geri:frameTime", 0.0f);
-  h.sceneHash = spec.get_string_attribute("geri:sceneHash");
-  for (const OIIO::ParamValue& p : spec.extra_attribs) {
-    const std::string name = p.name().string();
-    if (p.type() != OIIO::TypeString || name.find(':') != std::string::npos || name == "compression" ||
-        name == "Software" || name == "DateTime")
-      continue;
-    h.stringAttributes.emplace_back(name, p.get_string());
-  }
-  if (software) *software = spec.get_string_attribute("Software");
-  in->close();
-  return h;
-}
-
-std::string exrSceneHash(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    OIIO::geterror();  // clear it: a missing or foreign file simply has no hash
-    return "";
-  }
-  const std::string hash = in->spec().get_string_attribute("geri:sceneHash");
-  in->close();
-  return hash;
-}
 
 std::vector<ImageTemporary> imageTemporaries(const std::string& path) {
   const fs::path target(path);
@@ -232,7 +47,7 @@ std::vector<ImageTemporary> imageTemporaries(const std::string& path) {
 }
 
 void removeStaleTemporaries(const std::string& path) {
-  const std::string here = shortHostName();
+  const std::string here = detail::shortHostName();
   for (const ImageTemporary& t : imageTemporaries(path)) {
     if (!t.host.empty() && t.host != here) continue;  // another machine's process: not ours to judge
     if (::kill(pid_t(t.pid), 0) == 0 || errno != ESRCH) continue;  // still running, or not ours to judge
@@ -294,9 +109,7 @@ void writeRgb8(const Image& image, const std::string& path, Encode encode) {
       const float v = encode(image.pixels[i * n + offsets[c]]);
       pixels[i * 3 + c] = (unsigned char)std::lround(std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) * 255.0f);
     }
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  writeAtomically(path, spec, [&](OIIO::ImageOutput& out) { return out.write_image(OIIO::TypeDesc::UINT8, pixels.data()); });
+  detail::oiioModule().writeRgb8(path, image.width, image.height, pixels.data());
 }
 
 }  // namespace
@@ -305,6 +118,12 @@ void writePreview(const Image& image, const std::string& path) { writeRgb8(image
 
 void writeDisplayImage(const Image& display, const std::string& path) {
   writeRgb8(display, path, [](float v) { return v; });
+}
+
+void loadImageModule() { detail::oiioModule(); }
+
+Image colourBarImage(Colormap map, float low, float high, const std::string& title) {
+  return detail::oiioModule().colourBarImage(map, low, high, title);
 }
 
 }  // namespace geri

@@ -1,52 +1,40 @@
 #include "geri/imageio/image_reader.h"
 
-#include <OpenImageIO/imageio.h>
+#include "oiio_module.h"
 
 namespace geri {
 
+// The file is opened by the OpenImageIO module, which is loaded here when it is not yet.
 struct ImageFileReader::State {
-  std::unique_ptr<OIIO::ImageInput> input;
-  OIIO::ImageSpec spec;
+  std::unique_ptr<detail::OpenedImageFile> file;
   std::string error;
+  std::vector<std::string> noChannels;
 };
 
 ImageFileReader::ImageFileReader(const std::string& path) : state_(std::make_unique<State>()) {
-  state_->input = OIIO::ImageInput::open(path);
-  if (!state_->input) {
-    state_->error = OIIO::geterror();
-    return;
-  }
-  state_->spec = state_->input->spec();
+  state_->file = detail::oiioModule().openImageFile(path, state_->error);
 }
 
 ImageFileReader::~ImageFileReader() = default;
 
-bool ImageFileReader::opened() const { return state_->input != nullptr; }
+bool ImageFileReader::opened() const { return state_->file != nullptr; }
 const std::string& ImageFileReader::error() const { return state_->error; }
-int ImageFileReader::width() const { return state_->spec.width; }
-int ImageFileReader::height() const { return state_->spec.height; }
-int ImageFileReader::depth() const { return state_->spec.depth; }
-int ImageFileReader::channelCount() const { return state_->spec.nchannels; }
-const std::vector<std::string>& ImageFileReader::channelNames() const { return state_->spec.channelnames; }
-
-// Relative to the display window's own origin, which OpenEXR allows to be anywhere.
-int ImageFileReader::originX() const { return state_->spec.x - state_->spec.full_x; }
-int ImageFileReader::originY() const { return state_->spec.y - state_->spec.full_y; }
-int ImageFileReader::displayWidth() const { return state_->spec.full_width; }
-int ImageFileReader::displayHeight() const { return state_->spec.full_height; }
-
-bool ImageFileReader::storesFloat() const {
-  const OIIO::ImageSpec& spec = state_->spec;
-  const OIIO::TypeDesc format = spec.channelformats.empty() ? spec.format : spec.channelformats[0];
-  return format.is_floating_point();
+int ImageFileReader::width() const { return state_->file ? state_->file->width : 0; }
+int ImageFileReader::height() const { return state_->file ? state_->file->height : 0; }
+int ImageFileReader::depth() const { return state_->file ? state_->file->depth : 0; }
+int ImageFileReader::channelCount() const { return state_->file ? state_->file->channelCount : 0; }
+const std::vector<std::string>& ImageFileReader::channelNames() const {
+  return state_->file ? state_->file->channelNames : state_->noChannels;
 }
+int ImageFileReader::originX() const { return state_->file ? state_->file->originX : 0; }
+int ImageFileReader::originY() const { return state_->file ? state_->file->originY : 0; }
+int ImageFileReader::displayWidth() const { return state_->file ? state_->file->displayWidth : 0; }
+int ImageFileReader::displayHeight() const { return state_->file ? state_->file->displayHeight : 0; }
+bool ImageFileReader::storesFloat() const { return state_->file && state_->file->storesFloat; }
 
 bool ImageFileReader::readPixels(std::vector<float>& pixels) {
-  const OIIO::ImageSpec& spec = state_->spec;
-  pixels.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-  if (state_->input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) return true;
-  state_->error = state_->input->geterror();
-  return false;
+  if (!state_->file) return false;
+  return state_->file->readPixels(pixels, state_->error);
 }
 
 }  // namespace geri

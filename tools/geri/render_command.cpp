@@ -60,7 +60,9 @@ int runRender(const RenderArguments& args) {
   checkFramePatterns(scene.render, scene.file);
   printLoadReport(scene, args.quiet);
 
-  // Legends are drawn before the render, so that a missing font fails before any output.
+  // A preview's writer is loaded before the render, so that a broken installation fails before
+  // any work; legends are drawn before it too, so that a missing font fails before any output.
+  if (!scene.render.preview.empty()) loadImageModule();
   std::vector<std::pair<std::string, Image>> legends;
   for (const Material& m : scene.materials) {
     const Visualization& v = m.visualize;

@@ -87,6 +87,12 @@ enum class PixelEncoding {
 // Throws InputError naming the file when it is missing or unreadable.
 Image readImage(const std::string& path, PixelEncoding* encoding = nullptr);
 
+// Loads what previews, textures, legends, warps and non-EXR images are read and written with
+// (OpenImageIO, as a module loaded on first need; a render that uses none of them never loads
+// it), so that a broken installation fails before a long render rather than after it. Throws
+// RuntimeError naming where the module was looked for.
+void loadImageModule();
+
 // The preview's tone curve on one linear value: identity up to 0.8, then an exponential
 // shoulder that approaches 1 (continuous in value and slope), then srgbFromLinear (core/srgb.h).
 float displayFromLinear(float linear);

@@ -1,4 +1,4 @@
-#include "geri/imageio/image_io.h"
+#include "oiio_parts.h"
 
 #include "geri/core/colormap.h"
 #include "geri/core/error.h"
@@ -9,7 +9,7 @@
 
 #include <cstdio>
 
-namespace geri {
+namespace geri::oiio {
 
 Image colourBarImage(Colormap map, float low, float high, const std::string& title) {
   constexpr int kWidth = 180, kHeight = 400;
@@ -47,4 +47,4 @@ Image colourBarImage(Colormap map, float low, float high, const std::string& tit
   return display;
 }
 
-}  // namespace geri
+}  // namespace geri::oiio

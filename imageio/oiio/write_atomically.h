@@ -1,4 +1,4 @@
-// Private to imageio: the one way its files are written, whole or not at all.
+// Private to the OpenImageIO module: its files written whole or not at all (atomic_file.h).
 #pragma once
 
 #include <OpenImageIO/imageio.h>
@@ -6,12 +6,11 @@
 #include <functional>
 #include <string>
 
-namespace geri::detail {
+namespace geri::oiio {
 
 // Writes the image through `writePixels` (given the open output) to a temporary beside `path`
-// (imageTemporaries() in image_io.h names them), then renames it into place: a file under the
-// final name is always complete. Creates missing parent folders; throws RuntimeError on failure.
+// and renames it into place. Creates missing parent folders; throws RuntimeError on failure.
 void writeAtomically(const std::string& path, const OIIO::ImageSpec& spec,
                      const std::function<bool(OIIO::ImageOutput&)>& writePixels);
 
-}  // namespace geri::detail
+}  // namespace geri::oiio
