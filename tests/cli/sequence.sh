@@ -19,6 +19,20 @@ done
 if same_pixels "$out/seq/f.0004.exr" "$out/seq/f.0005.exr"; then echo "frames 4 and 5 are identical: nothing moved"; exit 1; fi
 [ "$(ls "$out/seq" | wc -l)" -eq 4 ] || { echo "expected exactly 4 files in $out/seq"; ls -a "$out/seq"; exit 1; }
 
+# 1b. Frames are written while the next renders: when frame 6's file cannot be written (a folder
+# holds its name), the run stops with that error, frames 4 and 5 are complete, and no later frame
+# is left behind (frame 7, rendered meanwhile, is not written).
+mkdir -p "$out/failing/f.0006.exr"
+set +e
+"$geri" render "$scene" "${small[@]}" --frames 4-9 -o "$out/failing/f.####.exr" 2>"$out/failing.err"
+rc=$?
+set -e
+[ "$rc" = 1 ] || { echo "a frame that cannot be written: exit $rc, expected 1"; exit 1; }
+grep -q "f.0006.exr" "$out/failing.err" || { echo "the error does not name frame 6's file:"; cat "$out/failing.err"; exit 1; }
+for k in 4 5; do same_pixels "$out/seq/f.000$k.exr" "$out/failing/f.000$k.exr" || { echo "frame $k incomplete"; exit 1; }; done
+[ "$(ls -a "$out/failing" | grep -v -e '^\.\.\?$' | sort | tr '\n' ' ')" = "f.0004.exr f.0005.exr f.0006.exr " ] ||
+  { echo "unexpected files after the failed write:"; ls -a "$out/failing"; exit 1; }
+
 # 2. Kill a run of 12 frames once two are written; --resume renders only the rest.
 slow=(--resolution 160x90 --spp 16 --threads 1 --frames 0-11 -o "$out/resume/f.####.exr")
 "$geri" render "$scene" "${slow[@]}" -q &

@@ -1,3 +1,4 @@
+#include "background_job.h"
 #include "commands.h"
 #include "interrupt.h"
 #include "progress.h"
@@ -117,85 +118,134 @@ int runRender(const RenderArguments& args) {
   options.progress = [&](size_t done, size_t total) {
     progress.update(framesDone * total + done, frames.size() * total);
   };
-  bool legendsWritten = false;
-  auto writeLegends = [&](std::vector<std::string>& written) {
-    for (const auto& [path, legend] : legends) {
-      writeDisplayImage(legend, path);
-      written.push_back(path);
-      if (!args.quiet) std::fprintf(stderr, "geri: wrote %s\n", path.c_str());
-    }
-    legendsWritten = true;
+  // The frame being written (on `writer`, while the next renders) and what its report says.
+  struct WrittenFrame {
+    std::string output, preview;
+    int width = 0, height = 0;
+    double renderSeconds = 0, writeSeconds = 0;
+    bool legends = false;
   };
+  BackgroundJob writer;
+  std::optional<WrittenFrame> writing;
+  size_t framesRendered = 0;
+  double bvhSeconds = 0, traceSeconds = 0, writeSeconds = 0;
+  bool legendsWritten = false;
+  // Each file is written whole or not at all; and if one of the frame's files fails, the ones
+  // already written for it go too, so that a frame is either complete or absent. Legends go with
+  // the first frame rendered.
+  auto writeFiles = [&](const Image& image, const ExrFrameHeader& header, WrittenFrame& frame) {
+    const auto writeStart = Clock::now();
+    std::vector<std::string> written;
+    try {
+      if (!frame.output.empty()) {
+        writeExr(image, frame.output, scene.render.pixelType, header, softwareName());
+        written.push_back(frame.output);
+      }
+      if (!frame.preview.empty()) {
+        writePreview(image, frame.preview);
+        written.push_back(frame.preview);
+      }
+      if (frame.legends)
+        for (const auto& [path, legend] : legends) {
+          writeDisplayImage(legend, path);
+          written.push_back(path);
+        }
+    } catch (...) {
+      for (const std::string& path : written) std::remove(path.c_str());
+      throw;
+    }
+    frame.writeSeconds = std::chrono::duration<double>(Clock::now() - writeStart).count();
+  };
+  // Waits for the frame being written and reports it.
+  auto finishWriting = [&] {
+    writer.wait();
+    if (!writing) return;
+    if (!writing->output.empty()) ++framesDone;
+    writeSeconds += writing->writeSeconds;
+    if (!args.quiet) {
+      progress.finish();
+      if (!writing->output.empty())
+        std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", writing->output.c_str(), writing->width,
+                     writing->height, scene.render.spp,
+                     formatDuration(writing->renderSeconds + writing->writeSeconds).c_str());
+      if (!writing->preview.empty()) std::fprintf(stderr, "geri: wrote %s\n", writing->preview.c_str());
+      if (writing->legends)
+        for (const auto& legend : legends) std::fprintf(stderr, "geri: wrote %s\n", legend.first.c_str());
+    }
+    writing.reset();
+  };
+  const auto renderStart = Clock::now();
   std::unique_ptr<Renderer> renderer;
   if (!frames.empty()) renderer = std::make_unique<Renderer>(scene, options);
   for (const int frame : frames) {
     if (frames.size() > 1 || range.count() > 1)
-      progress.setLabel("render frame " + std::to_string(frame) + " (" + std::to_string(framesDone + 1) + " of " +
+      progress.setLabel("render frame " + std::to_string(frame) + " (" + std::to_string(framesRendered + 1) + " of " +
                         std::to_string(frames.size()) + ")");
     const auto frameStart = Clock::now();
     std::optional<Image> rendered;
     try {
       rendered = renderer->renderFrame(frame);
     } catch (const RenderCancelled&) {
+      finishWriting();
       progress.finish();
       return interrupted(interrupt.signal(), framesDone, frames.size());
     }
-    const ExrFrameHeader header =
-        frameHeader(scene, frame, std::chrono::duration<double>(Clock::now() - frameStart).count(), sceneHash);
-    const Image& image = *rendered;
-    const std::string output = framePath(scene.render.output, frame);
+    ++framesRendered;
+    const double renderSeconds = std::chrono::duration<double>(Clock::now() - frameStart).count();
+    bvhSeconds += (framesRendered == 1 ? stats.buildSeconds : 0.0) + stats.updateSeconds;
+    traceSeconds += stats.traceSeconds;
+    auto header = std::make_shared<const ExrFrameHeader>(frameHeader(scene, frame, renderSeconds, sceneHash));
+    WrittenFrame files;
+    files.output = framePath(scene.render.output, frame);
+    files.preview = scene.render.preview.empty() ? "" : framePath(scene.render.preview, frame);
+    files.width = rendered->width;
+    files.height = rendered->height;
+    files.renderSeconds = renderSeconds;
+    files.legends = !legendsWritten && !legends.empty();
+    legendsWritten = true;
     if (stats.nonFiniteSamples > 0) {
       const std::string what = std::to_string(stats.nonFiniteSamples) + " sample" +
                                (stats.nonFiniteSamples == 1 ? "" : "s") + " of frame " + std::to_string(frame) +
                                " gave NaN or infinite radiance (the first at pixel " + std::to_string(stats.nonFiniteX) +
                                ", " + std::to_string(stats.nonFiniteY) + ")";
-      if (args.strict) throw RuntimeError(what + "; --strict refuses the frame, so " + output + " is not written");
+      if (args.strict) {
+        finishWriting();
+        throw RuntimeError(what + "; --strict refuses the frame, so " + files.output + " is not written");
+      }
       progress.finish();
       std::fprintf(stderr, "geri: warning: %s; they are left out of their pixels\n", what.c_str());
     }
-    const std::string preview = scene.render.preview.empty() ? "" : framePath(scene.render.preview, frame);
-    // Each file is written whole or not at all; and if one of the frame's files fails, the ones
-    // already written for it go too, so that a frame is either complete or absent. Legends go with
-    // the first frame rendered.
-    std::vector<std::string> written;
-    try {
-      writeExr(image, output, scene.render.pixelType, header, softwareName());
-      written.push_back(output);
-      if (!preview.empty()) {
-        writePreview(image, preview);
-        written.push_back(preview);
-      }
-      if (!legendsWritten) writeLegends(written);
-    } catch (...) {
-      for (const std::string& path : written) std::remove(path.c_str());
-      throw;
-    }
-    ++framesDone;
-    if (interrupt.requested() && framesDone < frames.size()) {
+    // The frame before is written by now (or its failure ends the render here); this one is
+    // written while the next renders, and the last one before the summary.
+    finishWriting();
+    writing = files;
+    auto image = std::make_shared<const Image>(std::move(*rendered));
+    writer.start([&writeFiles, &writing, image, header] { writeFiles(*image, *header, *writing); });
+    if (interrupt.requested() && framesRendered < frames.size()) {
+      finishWriting();
       progress.finish();
       return interrupted(interrupt.signal(), framesDone, frames.size());
     }
-    if (!args.quiet) {
-      progress.finish();
-      const double seconds = std::chrono::duration<double>(Clock::now() - frameStart).count();
-      std::fprintf(stderr, "geri: wrote %s (%dx%d, %d spp) in %s\n", output.c_str(), image.width, image.height,
-                   scene.render.spp, formatDuration(seconds).c_str());
-      if (!preview.empty()) std::fprintf(stderr, "geri: wrote %s\n", preview.c_str());
-    }
   }
+  finishWriting();
   progress.finish();
-  if (!legendsWritten) {  // every frame was there already
-    std::vector<std::string> written;
-    try {
-      writeLegends(written);
-    } catch (...) {
-      for (const std::string& path : written) std::remove(path.c_str());
-      throw;
-    }
+  if (!legendsWritten && !legends.empty()) {  // every frame was there already
+    WrittenFrame files;
+    files.legends = true;
+    writeFiles(Image{}, ExrFrameHeader{}, files);
+    writing = files;
+    finishWriting();
   }
   if (!args.quiet && frames.size() > 1) {
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    std::fprintf(stderr, "geri: %zu frames in %s\n", frames.size(), formatDuration(seconds).c_str());
+    const auto now = Clock::now();
+    const double seconds = std::chrono::duration<double>(now - start).count();
+    const double loading = std::chrono::duration<double>(renderStart - start).count();
+    std::fprintf(stderr,
+                 "geri: %zu frames in %s: loading %s, BVH %s, tracing and shading %s, writing %s (beside the next "
+                 "frame's tracing)\n",
+                 frames.size(), formatDuration(seconds).c_str(), formatDuration(loading).c_str(),
+                 formatDuration(bvhSeconds).c_str(), formatDuration(traceSeconds).c_str(),
+                 formatDuration(writeSeconds).c_str());
   }
   return 0;
 }
