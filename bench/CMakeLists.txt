@@ -37,3 +37,8 @@ add_executable(bench_smooth bench_smooth.cpp)
 target_link_libraries(bench_smooth PRIVATE geri_geometry TBB::tbb)
 set_target_properties(bench_smooth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 geri_target_defaults(bench_smooth)
+# Loading a mesh file (PLY, OBJ, glTF) against reading its bytes plus one bare Embree BVH build.
+add_executable(bench_load bench_load.cpp)
+target_link_libraries(bench_load PRIVATE geri_geometry embree TBB::tbb)
+set_target_properties(bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+geri_target_defaults(bench_load)
