@@ -193,11 +193,8 @@ void checkTogether(const detail::Node& node, const SmoothOptions& s) {
     if (!std::isnan(s.mu)) node.member("mu").fail("mu is taubin's second step; laplacian and cotan take lambda only");
     if (s.weights != SmoothWeights::Unset)
       node.member("weights").fail("weights choose taubin's operator; laplacian is uniform and cotan cotangent by name");
-  } else if (!std::isnan(s.mu) && !(double(s.mu) < -double(s.lambda))) {
-    // Taubin 1995: 0 < λ < −μ, so that the pass band k_PB = 1/λ + 1/μ is above 0 (the μ derived
-    // from k_PB = 0.1 always is).
-    node.member("mu").fail("value " + OpOption::format(s.mu) + " is out of range; expected mu ≥ -1 and below -lambda (" +
-                           OpOption::format(-s.lambda) + "; Taubin: 0 < λ < −μ)");
+  } else if (!taubinMuAccepted(s)) {
+    node.member("mu").fail("value " + OpOption::format(s.mu) + " is out of range; " + taubinMuRangeText(s));
   }
   if (!s.keepCreases && !std::isnan(s.creaseAngle))
     node.member("crease_angle").fail("crease_angle says which creases stay; with smooth_creases none do");

@@ -409,6 +409,18 @@ TEST_SUITE("smooth") {
     o.lambda = 0;
     CHECK_THROWS_WITH_AS(smooth(grid(2, 0, 1), o, "grid"), doctest::Contains("lambda 0 is out of range; expected in (0, 1]"),
                          InputError);
+    // Taubin's 0 < λ < −μ is the op's own rule too: a μ from −λ up is refused, with the parser's range.
+    SmoothOptions taubin;
+    taubin.lambda = 0.5f;
+    for (const float mu : {-0.4f, -0.5f, 0.2f}) {
+      taubin.mu = mu;
+      CAPTURE(mu);
+      const std::string expected =
+          "mu " + OpOption::format(mu) + " is out of range; expected mu ≥ -1 and below -lambda (-0.5; Taubin: 0 < λ < −μ)";
+      CHECK_THROWS_WITH_AS(smooth(grid(2, 0, 1), taubin, "grid"), doctest::Contains(expected.c_str()), InputError);
+    }
+    taubin.mu = -0.51f;
+    CHECK_NOTHROW(smooth(grid(2, 0, 1), taubin, "grid"));
     // Cotangent weights need triangles.
     PolygonMesh quad;
     quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};

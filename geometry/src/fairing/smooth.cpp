@@ -37,7 +37,8 @@ constexpr size_t kVertexGrain = 4096;
   throw InputError(SourceLocation{source, 0, 0, element}, problem);
 }
 
-// Each number against its declaration (the parser checks the same, and the rules between them).
+// Each number against its declaration, then Taubin's rule between λ and μ (the parser checks
+// the same, and its other rules between options).
 void checkOptions(const SmoothOptions& options, const std::string& source) {
   forEachOption(options, [&](const OpOption& option, const auto& member) {
     using T = std::decay_t<decltype(member)>;
@@ -49,6 +50,8 @@ void checkOptions(const SmoothOptions& options, const std::string& source) {
              std::string(option.key) + " " + OpOption::format(v) + " is out of range; expected " + option.rangeText());
     }
   });
+  if (options.method == SmoothMethod::Taubin && !taubinMuAccepted(options))
+    fail(source, "mu", "mu " + OpOption::format(options.mu) + " is out of range; " + taubinMuRangeText(options));
 }
 
 enum class VertexRole : uint8_t { Free, Fixed, Boundary };  // Boundary: moves along the boundary only

@@ -38,9 +38,18 @@ inline double taubinMu(const SmoothOptions& o) {
   return std::isnan(o.mu) ? 1.0 / (kTaubinPassBand - 1.0 / double(o.lambda)) : double(o.mu);
 }
 
-// The options' one declaration (op_options.h); smooth() refuses what lies outside these ranges.
-// The rules between options (μ < −λ, μ and weights for taubin only, crease_angle not with
-// smooth_creases) are the scene parser's (scene/src/geometry_ops.cpp).
+// Taubin's rule between his two steps, 0 < λ < −μ (Taubin 1995, §4), so that the pass band
+// k_PB = 1/λ + 1/μ is above 0 (the μ derived from k_PB = 0.1 always is): a given μ must lie below
+// −λ. smooth() and the scene parser both refuse the rest, with this range in their message.
+inline bool taubinMuAccepted(const SmoothOptions& o) { return std::isnan(o.mu) || double(o.mu) < -double(o.lambda); }
+inline std::string taubinMuRangeText(const SmoothOptions& o) {
+  return "expected mu ≥ -1 and below -lambda (" + OpOption::format(-o.lambda) + "; Taubin: 0 < λ < −μ)";
+}
+
+// The options' one declaration (op_options.h); smooth() refuses what lies outside these ranges,
+// and a taubin μ that breaks the rule above. The other rules between options (μ and weights for
+// taubin only, crease_angle not with smooth_creases) are the scene parser's
+// (scene/src/geometry_ops.cpp).
 template <class Options, class Visit>
 std::enable_if_t<std::is_same_v<std::remove_const_t<Options>, SmoothOptions>> forEachOption(Options& o, Visit&& visit) {
   static const OpOption method =
@@ -108,8 +117,8 @@ struct SmoothStats {
 // weights cotan) are recomputed each step from the current positions and need triangles; an
 // edge's weight ½(cot α + cot β) is clamped at 0 where α + β > π (obtuse opposite angles), each
 // cotangent at cot 1° (slivers), and a vertex whose weights are all 0 takes the uniform ones.
-// Throws InputError naming `source` for options outside their declared ranges or for cotangent
-// weights on a mesh with non-triangular faces.
+// Throws InputError naming `source` for options outside their declared ranges, for a taubin μ
+// not below −λ, or for cotangent weights on a mesh with non-triangular faces.
 PolygonMesh smooth(const PolygonMesh& mesh, const SmoothOptions& options, const std::string& source,
                    SmoothStats* stats = nullptr);
 
