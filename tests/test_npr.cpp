@@ -380,6 +380,44 @@ TEST_CASE("Gooch tones at N·L = ±1 are the ends of the cool-to-warm ramp") {
   }
 }
 
+TEST_CASE("Gooch's highlight takes the tone's shadow ray: one per light sample, and is shadowed alike") {
+  // A floor seen from above in every pixel, under one point light: each camera sample casts
+  // exactly one shadow ray (N·L > 0 everywhere), with a highlight or without. A box above the
+  // camera at x ∈ [0.15, 0.45], y ∈ [6.85, 7.15] shadows the floor about (1.8, 0, 0), whose ray to
+  // the light crosses y = 7 at x = 1.8/8: there the highlight is gone, and the pixel is the ks = 0 one.
+  auto scene = [](const std::string& ks) {
+    return test::loadText(R"({"version": 1,
+      "render": {"width": 40, "height": 30, "spp": 2, "pixel_type": "float"},
+      "camera": {"position": [0, 6, 0.01], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov_y": 40},
+      "materials": {"tech": {"shading": "gooch", "kd": [0.5, 0.5, 0.5], "cool": [0, 0, 0.55], "warm": [0.3, 0.3, 0],
+                             "alpha": 0.25, "beta": 0.5)" + ks + R"(}},
+      "lights": [{"type": "point", "position": [0, 8, 0], "intensity": [60, 60, 60]}],
+      "objects": [{"name": "floor", "material": "tech", "shape": {"type": "plane", "size": 40}},
+                  {"name": "blocker", "material": "tech", "shape": {"type": "box", "size": 0.3},
+                   "transform": {"translate": [0.3, 7, 0]}}]})");
+  };
+  RenderStats dull, shiny;
+  RenderOptions options;
+  options.stats = &dull;
+  const Scene matteScene = scene("");
+  const Image matte = render(matteScene, options);
+  options.stats = &shiny;
+  const Image glossy = render(scene(R"(, "ks": [0.5, 0.5, 0.5], "shininess": 20)"), options);
+  const size_t samples = 40 * 30 * 2;
+  CHECK(dull.shadowRays == samples);
+  CHECK(shiny.shadowRays == samples);
+  const PerspectiveCamera camera(matteScene.camera, 40, 30);
+  float cx, cy, sx, sy;
+  REQUIRE(camera.project(Vec3f(0, 0, 0), cx, cy));
+  REQUIRE(camera.project(Vec3f(1.8f, 0, 0), sx, sy));
+  MESSAGE("highlight at pixel (" << int(cx) << ", " << int(cy) << "), shadow at (" << int(sx) << ", " << int(sy) << ")");
+  CHECK(luminance(glossy, int(cx), int(cy)) > luminance(matte, int(cx), int(cy)) + 0.1f);
+  for (int k = 0; k < 3; ++k) CHECK(glossy.at(int(sx), int(sy), k) == matte.at(int(sx), int(sy), k));
+  float mx, my;  // the mirror image of the shadowed point about the light, which is lit
+  REQUIRE(camera.project(Vec3f(-1.8f, 0, 0), mx, my));
+  CHECK(luminance(matte, int(sx), int(sy)) < luminance(matte, int(mx), int(my)) - 0.05f);
+}
+
 TEST_CASE("lines needing curvature run the curvature op, and lines do not depend on the thread count") {
   const std::string text = R"({"version": 1,
     "render": {"width": 96, "height": 64, "spp": 2, "pixel_type": "float",

@@ -24,19 +24,24 @@ Vec3f GoochShading::shade(const ShadingPoint& point, const Material& terms, cons
   // The rest, and the highlight, where the light reaches. warmMinusCool may be negative in a
   // channel, so the shadowed light is summed as I_L·max(N·L, 0)/2 (never negative) and weighted
   // after: the weight is the same for every light.
-  Vec3f lit(0.0f), highlight(0.0f);
-  lights.accumulate(lit, [&](const LightSample& ls) {
+  auto litPart = [&](const LightSample& ls) {
     const float nDotL = dot(point.shadingNormal, ls.toLight);
     if (!(nDotL > 0)) return Vec3f(0.0f);
     return ls.intensity * (nDotL * 0.5f);
+  };
+  if (!(terms.ks.x > 0 || terms.ks.y > 0 || terms.ks.z > 0)) {
+    Vec3f lit(0.0f);
+    lights.accumulate(lit, litPart);
+    return radiance + lit * warmMinusCool;
+  }
+  // With a highlight, both terms take each light sample's one shadow ray.
+  LightTerms litAndHighlight(0.0f);
+  lights.accumulate(litAndHighlight, [&](const LightSample& ls) {
+    if (!(dot(point.shadingNormal, ls.toLight) > 0)) return LightTerms(0.0f);
+    const float vDotR = dot(point.toViewer, reflect(ls.toLight, point.shadingNormal));
+    return LightTerms(litPart(ls), vDotR > 0 ? terms.ks * std::pow(vDotR, terms.shininess) * ls.intensity : Vec3f(0.0f));
   });
-  if (terms.ks.x > 0 || terms.ks.y > 0 || terms.ks.z > 0)
-    lights.accumulate(highlight, [&](const LightSample& ls) {
-      if (!(dot(point.shadingNormal, ls.toLight) > 0)) return Vec3f(0.0f);
-      const float vDotR = dot(point.toViewer, reflect(ls.toLight, point.shadingNormal));
-      return vDotR > 0 ? terms.ks * std::pow(vDotR, terms.shininess) * ls.intensity : Vec3f(0.0f);
-    });
-  return radiance + lit * warmMinusCool + highlight;
+  return radiance + litAndHighlight.first * warmMinusCool + litAndHighlight.second;
 }
 
 }  // namespace geri::detail

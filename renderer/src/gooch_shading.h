@@ -18,7 +18,8 @@ Vec3f goochTone(const Material& terms, float nDotL);
 // I_E + Σ_lights I_L·(k_cool + min(t, ½)·(k_warm − k_cool) + vis·max(N·L, 0)/2·(k_warm − k_cool)):
 // Gooch's tone per light, whose part from N·L > 0 shadows take, so a shadowed point has the tone
 // of N·L = 0 (as a shadowed Phong point loses its N·L > 0 light) and the unlit side keeps its
-// cool ramp. The highlight is Phong's K_S term, shadowed.
+// cool ramp. The highlight is Phong's K_S term, shadowed by the same ray as the tone (one per light
+// sample).
 class GoochShading final : public ShadingModel {
  public:
   Vec3f shade(const ShadingPoint& point, const Material& terms, const LightSamples& lights) const override;

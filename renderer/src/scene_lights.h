@@ -31,9 +31,10 @@ class SceneLights {
   // Adds to `radiance`, light by light, contribution(sample, onSurface) for a point, directional
   // or spot light's one sample, and the mean of it over an area light's stratified samples at p
   // (one pattern per (sampleKey, light)). `onSurface`: the sampled point lies on a surface of the
-  // scene (object lights), which a shadow ray must stop short of.
-  template <class Contribution>
-  void accumulate(const Vec3f& p, uint32_t sampleKey, Vec3f& radiance, Contribution&& contribution) const {
+  // scene (object lights), which a shadow ray must stop short of. `Radiance`: a Vec3f, or
+  // several summed side by side (LightTerms), each as a Vec3f alone would be.
+  template <class Radiance, class Contribution>
+  void accumulate(const Vec3f& p, uint32_t sampleKey, Radiance& radiance, Contribution&& contribution) const {
     for (size_t l = 0; l < lights_->size(); ++l) {
       const Light& light = (*lights_)[l];
       if (!light.isArea()) {
@@ -41,7 +42,7 @@ class SceneLights {
         continue;
       }
       const uint32_t pattern = uint32_t(mixBits((uint64_t(sampleKey) << 16) ^ l));
-      Vec3f sum(0.0f);
+      Radiance sum(0.0f);
       for (uint32_t k = 0; k < grid_.count; ++k) {
         const Vec2f u = cmjSample(k, grid_, pattern);
         sum += light.type == LightType::Object ? contribution(objectLights_[l]->sample(p, u.x, u.y), true)

@@ -29,6 +29,25 @@ struct ShadingPoint {
   Vec3f toViewer;         // unit
 };
 
+// Two terms of a shading model per light sample that share the sample's visibility (Gooch's tone
+// and highlight): summed side by side, each exactly as a Vec3f alone, under one shadow ray.
+struct LightTerms {
+  Vec3f first, second;
+  explicit LightTerms(float v) : first(v), second(v) {}
+  LightTerms(const Vec3f& a, const Vec3f& b) : first(a), second(b) {}
+  LightTerms& operator+=(const LightTerms& o) {
+    first += o.first;
+    second += o.second;
+    return *this;
+  }
+  LightTerms operator*(float s) const { return {first * s, second * s}; }
+  LightTerms operator*(const Vec3f& transmittance) const { return {first * transmittance, second * transmittance}; }
+};
+
+// Whether a light sample's unshadowed terms are worth a shadow ray: positive in some channel.
+inline bool anyPositive(const Vec3f& v) { return v.x > 0 || v.y > 0 || v.z > 0; }
+inline bool anyPositive(const LightTerms& t) { return anyPositive(t.first) || anyPositive(t.second); }
+
 // The light samples at one shading point, each with its visibility: what a shading model
 // iterates over. Costs no virtual call: models instantiate accumulate() with their own term.
 class LightSamples {
@@ -49,18 +68,19 @@ class LightSamples {
 
   // Adds to `radiance`, light by light, unshadowed(sample) times the sample's visibility (the mean
   // over an area light's samples). The shadow ray is traced only where unshadowed(sample) is
-  // positive in some channel; `unshadowed` maps a LightSample to a Vec3f.
-  template <class Unshadowed>
-  void accumulate(Vec3f& radiance, Unshadowed&& unshadowed) const {
+  // positive in some channel; `unshadowed` maps a LightSample to a Radiance: a Vec3f, or a
+  // LightTerms whose terms all take the one shadow ray's visibility.
+  template <class Radiance, class Unshadowed>
+  void accumulate(Radiance& radiance, Unshadowed&& unshadowed) const {
     lights_.accumulate(position_, sampleKey_, radiance, [&](const LightSample& ls, bool onSurface) {
-      const Vec3f direct = unshadowed(ls);
-      if (!(direct.x > 0 || direct.y > 0 || direct.z > 0)) return Vec3f(0.0f);
+      const Radiance direct = unshadowed(ls);
+      if (!anyPositive(direct)) return Radiance(0.0f);
       if (onSurface) {
         // The sampled point lies on a surface of the scene: aim from the offset origin at it and
         // stop short by more than the offsets and the intersection's rounding.
         const Vec3f toPoint = position_ + ls.toLight * ls.distance - shadowOrigin_;
         const float distance = length(toPoint);
-        if (!(distance > 0)) return Vec3f(0.0f);
+        if (!(distance > 0)) return Radiance(0.0f);
         return direct * visibility_.transmittance(shadowOrigin_, toPoint / distance, distance * (1.0f - 1e-4f),
                                                   context_, shadowRays_);
       }
