@@ -484,6 +484,181 @@ TEST_CASE("lines follow each frame's camera and placements, and crops assemble i
   CHECK(mismatches == 0);
 }
 
+namespace {
+
+// A scene on a black stage (nothing lit, black surfaces), so R is the lines' coverage: a camera at
+// (0, 0, 5) looking down −z with a 30° field of view over 61 rows (the middle row's centres lie
+// on the axis), frame 0 at 1 fps with the shutter `shutter`, and `objects`.
+Scene blackStage(const std::string& shutter, const std::string& camera, const std::string& objects) {
+  return test::loadText(R"({"version": 1,
+    "render": {"width": 120, "height": 61, "spp": 1, "pixel_type": "float", "frames": {"fps": 1}, "shutter": )" + shutter + R"(},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": 30)" + camera + R"(},
+    "ambient": [0, 0, 0], "background": [0, 0, 0],
+    "materials": {"black": {"kd": [0, 0, 0]}},
+    "objects": [)" + objects + "]}");
+}
+
+// Makes object `o` (loaded as a box) the UV sphere of radius r.
+void makeSphere(Scene& scene, size_t o, float r) {
+  Object& object = scene.objects[o];
+  object.mesh = uvSphere(r, 128, 64);
+  object.mesh.triangleMaterials.assign(object.mesh.triangleCount(), object.material);
+}
+
+constexpr double kStageDistance = 5, kStageWidth = 120, kStageRow = 30;
+const double kStagePixelsPerTangent = 30.5 / std::tan(15 * M_PI / 180);  // half the height over tan(fov/2)
+
+// The film x where the middle row crosses the silhouette of a sphere of radius r about (c, 0, 0):
+// the tangents from the eye in the xz plane, at atan(c/D) ± asin(r/√(c² + D²)) from the axis
+// (the silhouette, a conic symmetric about that row, is vertical there).
+double silhouetteX(double c, double r, int side) {
+  const double D = kStageDistance;
+  return kStageWidth / 2 + std::tan(std::atan(c / D) + side * std::asin(r / std::sqrt(c * c + D * D))) * kStagePixelsPerTangent;
+}
+
+// A line of width w drawn at film x = xs covers pixel x of its row by clamp(w/2 + ½ − |x + ½ − xs|, 0, 1).
+double lineCoverage(int x, double xs, double w) { return std::clamp(w / 2 + 0.5 - std::fabs(x + 0.5 - xs), 0.0, 1.0); }
+
+}  // namespace
+
+TEST_CASE("under motion blur a moving silhouette streaks over the range it sweeps, as its surface does") {
+  // A sphere of radius r at constant speed from x = −½ to ½ across the shutter: each silhouette
+  // sweeps its film x from silhouetteX(−½) to silhouetteX(½), so a pixel of the middle row is covered,
+  // on average over the shutter, by ∫ coverage(x, xs(c(t))) dt: the fraction of the shutter the line
+  // spends over it (about w over the sweep's length, in the middle of the streak). The two
+  // silhouettes' streaks do not meet. Along the row, a vertical line of width w covers w pixels in
+  // all at every moment, so each streak sums to w.
+  const double r = 1.2, w = 2;
+  const std::string ball = R"({"name": "ball", "material": "black", "shape": {"type": "box"},
+    "lines": {"silhouette": {"color": [1, 1, 1], "width": 2}})";
+  Scene moving = blackStage("[0, 1]", "", ball + R"(, "animation": {"translate": {"keys": [[0, [-0.5, 0, 0]], [1, [0.5, 0, 0]]]}}})");
+  makeSphere(moving, 0, float(r));
+  std::vector<double> expected(size_t(kStageWidth), 0.0);
+  const int steps = 20000;
+  for (int k = 0; k < steps; ++k) {
+    const double c = -0.5 + (k + 0.5) / steps;
+    for (int x = 0; x < int(kStageWidth); ++x)
+      for (int side : {-1, 1}) expected[size_t(x)] += lineCoverage(x, silhouetteX(c, r, side), w) / steps;
+  }
+  const double sweep = silhouetteX(0.5, r, 1) - silhouetteX(-0.5, r, 1);
+  auto compare = [&](const Image& image, const std::string& what) {
+    double worst = 0, rightSum = 0, leftSum = 0, middle = 0;
+    for (int x = 0; x < int(kStageWidth); ++x) {
+      const double got = image.at(x, int(kStageRow), 0);
+      worst = std::max(worst, std::fabs(got - expected[size_t(x)]));
+      (x < kStageWidth / 2 ? leftSum : rightSum) += got;
+      if (x == int(0.5 * (silhouetteX(-0.5, r, 1) + silhouetteX(0.5, r, 1)))) middle = got;
+    }
+    MESSAGE(what << ": largest |coverage − closed form| on the middle row " << worst << "; the streaks sum to "
+                 << leftSum << " and " << rightSum << " px (w = " << w << "); mid-streak " << middle << ", w/sweep "
+                 << w / sweep);
+    CHECK(worst < 0.02);
+    CHECK(std::fabs(leftSum - w) < 0.05);
+    CHECK(std::fabs(rightSum - w) < 0.05);
+  };
+  RenderOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const Image blurred = render(moving, one);
+  compare(blurred, "moving sphere");
+  CHECK(blurred.pixels == render(moving, three).pixels);  // whatever the thread count
+  // Crops (cut through the renderer's 32-pixel tiles) hold the frame's pixels bit for bit.
+  Scene left = moving, right = moving;
+  left.render.crop.x1 = right.render.crop.x0 = 0.6;  // at pixel 72
+  const Image l = render(left), rt = render(right);
+  size_t mismatches = 0;
+  for (int y = 0; y < blurred.height; ++y)
+    for (int x = 0; x < blurred.width; ++x)
+      for (int c = 0; c < 4; ++c) mismatches += (x < l.width ? l.at(x, y, c) : rt.at(x - l.width, y, c)) != blurred.at(x, y, c);
+  CHECK(mismatches == 0);
+
+  // The same relative motion by the camera (the sphere still, the camera from x = ½ to −½).
+  Scene panning = blackStage("[0, 1]", R"(, "animation": {"position": {"keys": [[0, [0.5, 0, 5]], [1, [-0.5, 0, 5]]]},
+                                                       "look_at": {"keys": [[0, [0.5, 0, 0]], [1, [-0.5, 0, 0]]]}})",
+                             ball + "}");
+  makeSphere(panning, 0, float(r));
+  compare(render(panning), "moving camera");
+
+  // Without blur (the shutter an instant at t = 0), the silhouette is where the sphere is then.
+  Scene instant = moving;
+  instant.render.shutterClose = 0;
+  const Image sharp = render(instant);
+  double worst = 0;
+  for (int x = 0; x < int(kStageWidth); ++x) {
+    const double got = sharp.at(x, int(kStageRow), 0);
+    const double want = lineCoverage(x, silhouetteX(-0.5, r, 1), w) + lineCoverage(x, silhouetteX(-0.5, r, -1), w);
+    worst = std::max(worst, std::fabs(got - want));
+  }
+  MESSAGE("without blur: largest |coverage − closed form| on the middle row " << worst);
+  CHECK(worst < 0.03);
+}
+
+TEST_CASE("under motion blur a line is hidden for the share of the shutter an occluder passes in front of it") {
+  // A still sphere of radius r with a silhouette 3 px wide, and a small exact sphere (radius ρ,
+  // no lines) crossing, from y = −1 to 1 at constant speed and half a unit from the eye, the ray
+  // to the silhouette point on the middle row: that ray lies in the xz plane, so the occluder's
+  // centre passes it at distance |y| and hides it while |y| < ρ, a share ρ of the shutter. The
+  // pixel on the silhouette, covered 1 by the line when it shows, is covered 1 − ρ on average,
+  // and a little more: line points up to 2 px from it along the line cover it too, and their rays
+  // pass the occluder up to 2 px × 0.0044 (a pixel's footprint half a unit from the eye) away,
+  // which shortens the hidden stretch by up to 2 · 0.009 of the travel of 2.
+  const double r = 1.2, rho = 0.3, D = kStageDistance;
+  const double alpha = std::asin(r / D), zOccluder = 4.5, xOccluder = (D - zOccluder) * std::tan(alpha);
+  auto scene = [&](const std::string& shutter) {
+    const std::string x = std::to_string(xOccluder), z = std::to_string(zOccluder);
+    Scene s = blackStage(shutter, "", R"({"name": "ball", "material": "black", "shape": {"type": "box"},
+        "lines": {"silhouette": {"color": [1, 1, 1], "width": 3}}},
+      {"name": "occluder", "material": "black", "shape": {"type": "sphere", "radius": )" + std::to_string(rho) + R"(},
+       "animation": {"translate": {"keys": [[0, [)" + x + ", -1, " + z + "]], [1, [" + x + ", 1, " + z + "]]]}}}");
+    makeSphere(s, 0, float(r));
+    return s;
+  };
+  const int x = int(silhouetteX(0, r, 1));
+  REQUIRE(lineCoverage(x, silhouetteX(0, r, 1), 3) == 1.0);
+  const double blurred = render(scene("[0, 1]")).at(x, int(kStageRow), 0);
+  MESSAGE("the silhouette pixel under a passing occluder: " << blurred << ", expected " << 1 - rho);
+  CHECK(blurred > 1 - rho - 0.005);  // 0.005: the moments' quantum, 1/256
+  CHECK(blurred < 1 - rho + 0.009 + 0.005);
+  CHECK(render(scene("[0, 0]")).at(x, int(kStageRow), 0) > 0.99f);    // the occluder below the ray
+  CHECK(render(scene("[0.5, 0.5]")).at(x, int(kStageRow), 0) < 0.01f);  // ... and on it
+}
+
+TEST_CASE("under motion blur still lines away from the motion are the still frame's, in crops too") {
+  // A still sphere's silhouette on the left and a small sphere moving up on the right: where
+  // nothing moves the lines are drawn once, as without blur, pixel for pixel; and crops that cut
+  // the renderer's tiles elsewhere than the frame's hold the frame's pixels.
+  auto scene = [](const std::string& shutter) {
+    Scene s = blackStage(shutter, "", R"({"name": "ball", "material": "black", "shape": {"type": "box"},
+        "lines": {"silhouette": {"color": [1, 1, 1], "width": 2}}},
+      {"name": "mover", "material": "black", "shape": {"type": "sphere", "radius": 0.15},
+       "animation": {"translate": {"keys": [[0, [0.6, -0.3, 0]], [1, [0.6, 0.3, 0]]]}}})");
+    makeSphere(s, 0, 0.6f);
+    for (Vec3f& p : s.objects[0].mesh.positions) p.x -= 1.2f;  // a still mesh is in world space
+    return s;
+  };
+  const Scene blurredScene = scene("[0, 1]");
+  const Image blurred = render(blurredScene), still = render(scene("[0, 0]"));
+  size_t linePixels = 0, differing = 0;
+  for (int y = 0; y < blurred.height; ++y)
+    for (int x = 0; x < 50; ++x) {  // the still sphere's side: its silhouette spans x ≈ 19 to 46
+      linePixels += still.at(x, y, 0) > 0.5f;
+      for (int c = 0; c < 4; ++c) differing += blurred.at(x, y, c) != still.at(x, y, c);
+    }
+  CHECK(linePixels > 50);
+  CHECK(differing == 0);
+  for (const double cut : {0.3, 0.55}) {
+    Scene left = blurredScene, right = blurredScene;
+    left.render.crop.x1 = right.render.crop.x0 = cut;
+    const Image l = render(left), r = render(right);
+    size_t mismatches = 0;
+    for (int y = 0; y < blurred.height; ++y)
+      for (int x = 0; x < blurred.width; ++x)
+        for (int c = 0; c < 4; ++c) mismatches += (x < l.width ? l.at(x, y, c) : r.at(x - l.width, y, c)) != blurred.at(x, y, c);
+    CAPTURE(cut);
+    CHECK(mismatches == 0);
+  }
+}
+
 TEST_CASE("bad shading and line values are refused with their range") {
   auto scene = [](const std::string& material, const std::string& lines) {
     return R"({"version": 1, "render": {"width": 8, "height": 8)" + lines + R"(},

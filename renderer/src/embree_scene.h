@@ -53,6 +53,8 @@ class EmbreeScene {
     if (inst == RTC_INVALID_GEOMETRY_ID || inst == stillInstance_) return records_[hit.geomID];
     return records_[inst];
   }
+  // The record of object i (indexed as scene.objects): a moving one's placements this frame.
+  const GeometryRecord& record(size_t objectIndex) const { return records_[objectIndex]; }
   // A length scale of the scene (bounding-box diagonal), for epsilons that must be relative.
   float extent() const { return extent_; }
 

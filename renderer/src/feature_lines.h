@@ -1,6 +1,7 @@
 // Private to the renderer: feature lines, extracted on each object's mesh for the frame's
-// viewpoint (object space), projected with the frame's camera and drawn over the image with
-// their width, hidden where a surface lies in front (docs/scene-format.md, "Feature lines").
+// viewpoint (object space), or for each of several moments of its shutter under motion blur,
+// projected with the camera and drawn over the image with their width, hidden where a surface
+// lies in front (docs/scene-format.md, "Feature lines").
 #pragma once
 
 #include "embree_scene.h"
@@ -42,11 +43,21 @@ std::vector<FeatureLineSegment> extractFeatureLines(const TriangleMesh& mesh, co
                                                     const Vec3f& viewpoint);
 
 // Draws every mesh object's lines into the RGBA channels of `image` (the frame's pixels, or its
-// crop window's), lines at the frame's camera and placements (`state`): a pixel within a line's
-// half width of a segment is covered by (half width + ½ − distance) clamped to [0, 1], when the
-// segment's point nearest to it is not hidden (a ray from the camera to it meets nothing more than
-// a thousandth of its distance before it). Each pixel keeps its largest coverage (ties: the kind's
-// precedence, then the earlier object), so the result does not depend on the order of work.
-void drawFeatureLines(const Scene& scene, const FrameState& state, const EmbreeScene& embree, Image& image);
+// crop window's): a pixel within a line's half width of a segment is covered by (half width + ½ −
+// distance) clamped to [0, 1], when the segment's point nearest to it is not hidden (a ray from
+// the camera to it meets nothing more than a thousandth of its distance before it). Each pixel
+// keeps its largest coverage (ties: the kind's precedence, then the earlier object), so the result
+// does not depend on the order of work or the thread count.
+// Without motion blur, or when nothing moves, the lines are those of the frame's camera and
+// placements (`state`, the shutter's opening). Under motion blur (the shutter from
+// shutterOpenSeconds, shutterSeconds long) they are extracted and drawn at N moments spread evenly
+// over the shutter, each against the scene as Embree places it then (the ray time of the camera
+// samples), and each pixel is the mean of the N blends: a moving line leaves a streak as long as
+// the blur of its surface. N keeps the fastest bounding-box corner within half a pixel between
+// moments (at most 256). What is the same at every moment is done once: the lines of still
+// objects under a still camera are extracted once, and drawn once outside the film regions the
+// moving objects sweep.
+void drawFeatureLines(const Scene& scene, const FrameState& state, double shutterOpenSeconds, double shutterSeconds,
+                      const EmbreeScene& embree, Image& image);
 
 }  // namespace geri::detail

@@ -135,7 +135,7 @@ Image Renderer::renderFrame(int frame) {
     });
     if (r.options.cancel && r.options.cancel->load()) throw RenderCancelled();
     if (std::any_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.lines.any(); }))
-      detail::drawFeatureLines(scene, state, *r.embree, image);
+      detail::drawFeatureLines(scene, state, openSeconds, shutterSeconds, *r.embree, image);
     if (r.options.stats) {
       r.options.stats->nonFiniteSamples = nonFinite.samples;
       r.options.stats->nonFiniteX = nonFinite.x;
