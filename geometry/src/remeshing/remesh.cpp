@@ -62,6 +62,24 @@ inline double quality(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
 }
 // Collapses and flips do not make triangles of lower quality than this (unless already there).
 constexpr double kMinQuality = 0.2;
+// The smallest interior angle of triangle (a, b, c), in radians: the one opposite the shortest edge.
+inline double minAngle(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const double ab = length2(b - a), bc = length2(c - b), ca = length2(a - c);
+  // The corner opposite the shortest edge, and its two edges.
+  const Vec3d& p = bc <= ab && bc <= ca ? a : ca <= ab ? b : c;
+  const Vec3d& q = &p == &a ? b : &p == &b ? c : a;
+  const Vec3d& r = &p == &a ? c : &p == &b ? a : b;
+  const Vec3d u = q - p, v = r - p;
+  return std::atan2(length(cross(u, v)), dot(u, v));
+}
+// Angle flips act on triangles with an angle below this (radians; 35°): elsewhere the valence
+// flips' connectivity is left as it is.
+constexpr double kSmallAngle = 35 * M_PI / 180;
+// An angle flip must raise the pair's smallest angle by at least this (radians), so that flips
+// cannot cycle on rounding.
+constexpr double kAngleGain = 1e-3;
+// Two faces whose normals differ by less than this (cosine of 5°) count as flat for a flip.
+const double kFlatCos = std::cos(5 * M_PI / 180);
 // Below this quality a face counts as degenerate (its corners collinear up to rounding).
 constexpr double kDegenerateQuality = 1e-6;
 
@@ -99,7 +117,9 @@ class Remesher {
   void collapse(uint32_t h, const Vec3d& q);
   void removeEdge(uint32_t h);
   void removeLoop(uint32_t h);
+  bool flipLegal(uint32_t e) const;  // no feature, no doubled edge, no face turned over
   bool flipImproves(uint32_t e) const;
+  bool flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const;
   void flip(uint32_t e);
 
   // Passes.
@@ -107,6 +127,7 @@ class Remesher {
   void splitLongEdges(double hi2);
   void collapseShortEdges(double lo2, double hi2);
   void flipEdges();
+  void flipSmallAngles(double lo2, double hi2);
   void relax();
   Vec3d relaxedPosition(uint32_t v) const;
 
@@ -450,18 +471,11 @@ void Remesher::collapse(uint32_t h, const Vec3d& q) {
   ++stats_.collapses;
 }
 
-bool Remesher::flipImproves(uint32_t e) const {
+bool Remesher::flipLegal(uint32_t e) const {
   if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
   const uint32_t h = 2 * e, o = h + 1;
   const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
-  const int va = int(valence_[a]), vb = int(valence_[b]), vc = int(valence_[c]), vd = int(valence_[d]);
-  const int ta = int(targetValence(a)), tb = int(targetValence(b)), tc = int(targetValence(c)),
-            td = int(targetValence(d));
-  if (va <= 3 || vb <= 3) return false;
-  auto sq = [](int x) { return x * x; };
-  const int before = sq(va - ta) + sq(vb - tb) + sq(vc - tc) + sq(vd - td);
-  const int after = sq(va - 1 - ta) + sq(vb - 1 - tb) + sq(vc + 1 - tc) + sq(vd + 1 - td);
-  if (after >= before) return false;
+  if (valence_[a] <= 3 || valence_[b] <= 3) return false;
   // The edge c–d must not exist already (it would be doubled).
   const uint32_t first = vertexHe_[c];
   uint32_t g = first;
@@ -472,9 +486,47 @@ bool Remesher::flipImproves(uint32_t e) const {
   // Both new faces (d, c, a) and (c, d, b) face the way the old pair did.
   const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const Vec3d old = cross(pb - pa, pc - pa) + cross(pa - pb, pd - pb);
-  if (!(dot(cross(pc - pd, pa - pd), old) > 0 && dot(cross(pd - pc, pb - pc), old) > 0)) return false;
+  return dot(cross(pc - pd, pa - pd), old) > 0 && dot(cross(pd - pc, pb - pc), old) > 0;
+}
+
+bool Remesher::flipImproves(uint32_t e) const {
+  if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
+  const uint32_t h = 2 * e, o = h + 1;
+  const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
+  const int va = int(valence_[a]), vb = int(valence_[b]), vc = int(valence_[c]), vd = int(valence_[d]);
+  const int ta = int(targetValence(a)), tb = int(targetValence(b)), tc = int(targetValence(c)),
+            td = int(targetValence(d));
+  auto sq = [](int x) { return x * x; };
+  const int before = sq(va - ta) + sq(vb - tb) + sq(vc - tc) + sq(vd - td);
+  const int after = sq(va - 1 - ta) + sq(vb - 1 - tb) + sq(vc + 1 - tc) + sq(vd + 1 - td);
+  if (after >= before || !flipLegal(e)) return false;
+  const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const double newQuality = std::min(quality(pd, pc, pa), quality(pc, pd, pb));
   return newQuality >= kMinQuality || newQuality >= std::min(quality(pa, pb, pc), quality(pb, pa, pd));
+}
+
+// Whether flipping e raises the smallest angle of its two faces where one is below kSmallAngle,
+// without bending the surface more (the new pair's dihedral angle no larger than the old, or
+// below 5°) and without a new edge longer than hi (unless the old was longer) or shorter than
+// both lo and the four outer edges (the diagonal of a thin quad may be short, not shorter than
+// its sides).
+bool Remesher::flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const {
+  if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
+  const uint32_t h = 2 * e, o = h + 1;
+  const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
+  const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
+  const double before = std::min(minAngle(pa, pb, pc), minAngle(pb, pa, pd));
+  if (before >= kSmallAngle) return false;
+  const double after = std::min(minAngle(pd, pc, pa), minAngle(pc, pd, pb));
+  if (after < before + kAngleGain) return false;
+  const double newLength2 = length2(pd - pc);
+  if (newLength2 > std::max(hi2, length2(pb - pa))) return false;
+  const double shortestSide2 = std::min({length2(pc - pa), length2(pc - pb), length2(pd - pa), length2(pd - pb)});
+  if (newLength2 < std::min(lo2, shortestSide2)) return false;
+  const Vec3d n0 = detail::normalizedOrZero(cross(pb - pa, pc - pa)), n1 = detail::normalizedOrZero(cross(pa - pb, pd - pb));
+  const Vec3d m0 = detail::normalizedOrZero(cross(pc - pd, pa - pd)), m1 = detail::normalizedOrZero(cross(pd - pc, pb - pc));
+  if (dot(m0, m1) < std::min(dot(n0, n1), kFlatCos)) return false;
+  return flipLegal(e);
 }
 
 // Edge a→b with faces (a, b, c), (b, a, d) becomes d→c with faces (d, c, a), (c, d, b).
@@ -529,6 +581,15 @@ void Remesher::collapseShortEdges(double lo2, double hi2) {
       }
     }
     if (stats_.collapses == before) break;
+  }
+}
+
+void Remesher::flipSmallAngles(double lo2, double hi2) {
+  for (int pass = 0; pass < 8; ++pass) {
+    const size_t before = stats_.flips;
+    for (uint32_t e = 0; e < edgeFlags_.size(); ++e)
+      if (flipRaisesMinAngle(e, lo2, hi2)) flip(e);
+    if (stats_.flips == before) break;
   }
 }
 
@@ -611,8 +672,11 @@ void Remesher::run(double targetLength) {
     splitLongEdges(hi * hi);
     collapseShortEdges(lo * lo, hi * hi);
     flipEdges();
+    flipSmallAngles(lo * lo, hi * hi);
     for (int step = 0; step < kRelaxationSteps; ++step) relax();
   }
+  // The last relaxation moved vertices after the last flips: its slivers are flipped away too.
+  flipSmallAngles(lo * lo, hi * hi);
 }
 
 PolygonMesh Remesher::output() const {
