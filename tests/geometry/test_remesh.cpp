@@ -1,7 +1,7 @@
 // remesh() on a plane grid (closed-form outline, area and flatness), on bunny, 3holes, fertility
 // and fandisk (edge lengths, Hausdorff distance, genus, boundary loops, manifoldness), on the
-// fandisk's creases, and its refusals: option ranges (directly and through the scene parser),
-// both targets, non-manifold input.
+// fandisk's creases, on the smallest angle against what the creases force, and its refusals:
+// option ranges (directly and through the scene parser), both targets, non-manifold input.
 #include "geri/core/error.h"
 #include "geri/geometry/halfedge_mesh.h"
 #include "geri/geometry/mesh_io.h"
@@ -206,6 +206,50 @@ TEST_SUITE("remesh") {
       const double hausdorff = d.hausdorff * d.diagonal / stats.targetLength;  // in target lengths
       CAPTURE(hausdorff);
       CHECK(hausdorff < c.hausdorff);
+    }
+  }
+
+  TEST_CASE("no triangle's angle is smaller than the creases force, up to Delaunay refinement's bound") {
+    // A triangle inside the sector between two crease edges that meet at a fixed corner has at
+    // most their angle there, so the input's smallest angle between two feature edges at one
+    // vertex is what the creases force; elsewhere the bound is the 20.7° that Delaunay refinement
+    // guarantees in the plane (Ruppert 1995, "A Delaunay Refinement Algorithm for Quality 2-D Mesh
+    // Generation"). The target length is bench/remesh-peers': as many equilateral faces as the
+    // input has. (The angle flips were added for these cases: without them 3holes had a 13.7°
+    // and the fandisk an 18.5° triangle between nearby creases.)
+    for (const char* name : {"3holes.off", "fandisk.off"}) {
+      CAPTURE(name);
+      const PolygonMesh in = meshFile(name);
+      RemeshOptions options;
+      options.targetFaces = in.faceCount();
+      options.featureAngle = 45;
+      double forced = 180;  // degrees
+      std::map<uint32_t, std::vector<uint32_t>> creaseNeighbours;
+      for (const auto& [edge, faces] : edgeFaces(in))
+        if (faces.size() == 1 || dihedral(in, faces) > options.featureAngle) {
+          creaseNeighbours[edge.first].push_back(edge.second);
+          creaseNeighbours[edge.second].push_back(edge.first);
+        }
+      for (const auto& [v, neighbours] : creaseNeighbours)
+        for (size_t i = 0; i < neighbours.size(); ++i)
+          for (size_t j = i + 1; j < neighbours.size(); ++j) {
+            const V3 u = at(in, neighbours[i]) - at(in, v), w = at(in, neighbours[j]) - at(in, v);
+            forced = std::min(forced, std::atan2(norm(cross(u, w)), dot(u, w)) * 180 / M_PI);
+          }
+      // Half a degree for the corners' float coordinates and the feature vertices' projection.
+      const double bound = std::min(forced, 20.7) - 0.5;
+      const PolygonMesh out = geri::remesh(in, options, name);
+      checkClean(out);
+      double smallest = 180;
+      for (uint32_t f = 0; f < out.faceCount(); ++f)
+        for (int k = 0; k < 3; ++k) {
+          const V3 p = at(out, out.faceIndices[3 * f + k]), q = at(out, out.faceIndices[3 * f + (k + 1) % 3]),
+                   r = at(out, out.faceIndices[3 * f + (k + 2) % 3]);
+          smallest = std::min(smallest, std::atan2(norm(cross(q - p, r - p)), dot(q - p, r - p)) * 180 / M_PI);
+        }
+      CAPTURE(forced);
+      CAPTURE(smallest);
+      CHECK(smallest >= bound);
     }
   }
 

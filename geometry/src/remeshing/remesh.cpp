@@ -1,9 +1,13 @@
 // Isotropic remeshing (Botsch & Kobbelt 2004, "A Remeshing Approach to Multiresolution
 // Modeling", section 4): each iteration splits edges longer than 4/3·L at their midpoints,
 // collapses edges shorter than 4/5·L unless that makes an edge longer than 4/3·L, flips edges
-// where that brings the four vertices' valences closer to 6 (4 on boundaries), and relaxes every
-// vertex toward the centroid of its neighbours within its tangent plane, then projects it back
-// onto the input surface (nearest point, through a BVH built once over the input's triangles).
+// where that brings the four vertices' valences closer to 6 (4 on boundaries), then flips edges
+// of triangles with an angle below 35° where that raises the pair's smallest angle (the
+// max-min-angle criterion of Delaunay triangulations, Lawson 1977; without it thin triangles
+// stayed between nearby creases, where collapses are refused), and relaxes every vertex toward
+// the centroid of its neighbours within its tangent plane, then projects it back onto the input
+// surface (nearest point, through a BVH built once over the input's triangles). The angle flips
+// run once more after the last relaxation.
 //
 // Features are the input's boundary edges and, with keep_features, its creases (dihedral angle
 // above feature_angle). Feature edges are split but never flipped, and never collapsed except
@@ -78,6 +82,9 @@ constexpr double kSmallAngle = 35 * M_PI / 180;
 // An angle flip must raise the pair's smallest angle by at least this (radians), so that flips
 // cannot cycle on rounding.
 constexpr double kAngleGain = 1e-3;
+// An angle flip may put the new edge's midpoint this far from the input (in units of L) even
+// where the old edge's lay closer.
+constexpr double kFlipOffset = 0.01;
 // Two faces whose normals differ by less than this (cosine of 5°) count as flat for a flip.
 const double kFlatCos = std::cos(5 * M_PI / 180);
 // Below this quality a face counts as degenerate (its corners collinear up to rounding).
@@ -505,15 +512,18 @@ bool Remesher::flipImproves(uint32_t e) const {
   return newQuality >= kMinQuality || newQuality >= std::min(quality(pa, pb, pc), quality(pb, pa, pd));
 }
 
-// Whether flipping e raises the smallest angle of its two faces where one is below kSmallAngle,
-// without bending the surface more (the new pair's dihedral angle no larger than the old, or
-// below 5°) and without a new edge longer than hi (unless the old was longer) or shorter than
-// both lo and the four outer edges (the diagonal of a thin quad may be short, not shorter than
-// its sides).
+// Whether flipping e, beside a feature, raises the smallest angle of its two faces where one is
+// below kSmallAngle, without bending the surface more (the new pair's dihedral angle no larger
+// than the old, or below 5°), without moving it away from the input, and without a new edge
+// longer than hi (unless the old was longer) or shorter than both lo and the four outer edges
+// (the diagonal of a thin quad may be short, not shorter than its sides).
 bool Remesher::flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const {
   if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
   const uint32_t h = 2 * e, o = h + 1;
   const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
+  // Away from the features the valence flips' connectivity is kept (the small angles measured
+  // were all beside features, and flipping there too spread the edge lengths more).
+  if (!((vertexFlags_[a] | vertexFlags_[b] | vertexFlags_[c] | vertexFlags_[d]) & kFeatureVertex)) return false;
   const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const double before = std::min(minAngle(pa, pb, pc), minAngle(pb, pa, pd));
   if (before >= kSmallAngle) return false;
@@ -526,7 +536,13 @@ bool Remesher::flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const {
   const Vec3d n0 = detail::normalizedOrZero(cross(pb - pa, pc - pa)), n1 = detail::normalizedOrZero(cross(pa - pb, pd - pb));
   const Vec3d m0 = detail::normalizedOrZero(cross(pc - pd, pa - pd)), m1 = detail::normalizedOrZero(cross(pd - pc, pb - pc));
   if (dot(m0, m1) < std::min(dot(n0, n1), kFlatCos)) return false;
-  return flipLegal(e);
+  if (!flipLegal(e)) return false;
+  // The new edge's midpoint no farther from the input surface than the old edge's, or than 1% of
+  // L: the flip does not move the surface away from the input.
+  const Vec3d oldMid = (pa + pb) * 0.5, newMid = (pc + pd) * 0.5;
+  const double oldOffset2 = length2(surface_->nearest(oldMid).point - oldMid);
+  const double newOffset2 = length2(surface_->nearest(newMid).point - newMid);
+  return newOffset2 <= std::max(oldOffset2, kFlipOffset * kFlipOffset * lo2 / (0.8 * 0.8));
 }
 
 // Edge a→b with faces (a, b, c), (b, a, d) becomes d→c with faces (d, c, a), (c, d, b).

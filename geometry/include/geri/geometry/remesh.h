@@ -1,6 +1,7 @@
 // Isotropic remeshing of triangle meshes (Botsch & Kobbelt 2004, "A Remeshing Approach to
-// Multiresolution Modeling"): split long edges, collapse short ones, flip toward valence 6,
-// tangential relaxation, projection back onto the input surface; creases and boundaries kept.
+// Multiresolution Modeling"): split long edges, collapse short ones, flip toward valence 6 and
+// away from small angles, tangential relaxation, projection back onto the input surface; creases
+// and boundaries kept.
 #pragma once
 
 #include "geri/geometry/mesh.h"
