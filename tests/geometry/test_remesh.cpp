@@ -217,7 +217,7 @@ TEST_SUITE("remesh") {
     // Generation"). The target length is bench/remesh-peers': as many equilateral faces as the
     // input has. (The angle flips were added for these cases: without them 3holes had a 13.7°
     // and the fandisk an 18.5° triangle between nearby creases.)
-    for (const char* name : {"3holes.off", "fandisk.off"}) {
+    for (const std::string name : {"3holes.off", "fandisk.off"}) {
       CAPTURE(name);
       const PolygonMesh in = meshFile(name);
       RemeshOptions options;

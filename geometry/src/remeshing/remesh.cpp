@@ -1,13 +1,13 @@
 // Isotropic remeshing (Botsch & Kobbelt 2004, "A Remeshing Approach to Multiresolution
 // Modeling", section 4): each iteration splits edges longer than 4/3·L at their midpoints,
 // collapses edges shorter than 4/5·L unless that makes an edge longer than 4/3·L, flips edges
-// where that brings the four vertices' valences closer to 6 (4 on boundaries), then flips edges
-// of triangles with an angle below 35° where that raises the pair's smallest angle (the
-// max-min-angle criterion of Delaunay triangulations, Lawson 1977; without it thin triangles
-// stayed between nearby creases, where collapses are refused), and relaxes every vertex toward
-// the centroid of its neighbours within its tangent plane, then projects it back onto the input
-// surface (nearest point, through a BVH built once over the input's triangles). The angle flips
-// run once more after the last relaxation.
+// where that brings the four vertices' valences closer to 6 (4 on boundaries), then, beside
+// creases, flips edges of triangles with an angle below 35° where that raises the pair's
+// smallest angle (the max-min-angle criterion of Delaunay triangulations, Lawson 1977; without
+// it thin triangles stayed between nearby creases, where collapses are refused), and relaxes
+// every vertex toward the centroid of its neighbours within its tangent plane, then projects it
+// back onto the input surface (nearest point, through a BVH built once over the input's
+// triangles). The angle flips run once more after the last relaxation.
 //
 // Features are the input's boundary edges and, with keep_features, its creases (dihedral angle
 // above feature_angle). Feature edges are split but never flipped, and never collapsed except
@@ -512,7 +512,7 @@ bool Remesher::flipImproves(uint32_t e) const {
   return newQuality >= kMinQuality || newQuality >= std::min(quality(pa, pb, pc), quality(pb, pa, pd));
 }
 
-// Whether flipping e, beside a feature, raises the smallest angle of its two faces where one is
+// Whether flipping e, beside a crease, raises the smallest angle of its two faces where one is
 // below kSmallAngle, without bending the surface more (the new pair's dihedral angle no larger
 // than the old, or below 5°), without moving it away from the input, and without a new edge
 // longer than hi (unless the old was longer) or shorter than both lo and the four outer edges
@@ -521,9 +521,12 @@ bool Remesher::flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const {
   if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
   const uint32_t h = 2 * e, o = h + 1;
   const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
-  // Away from the features the valence flips' connectivity is kept (the small angles measured
-  // were all beside features, and flipping there too spread the edge lengths more).
+  // Away from the creases the valence flips' connectivity is kept (the small angles measured were
+  // all beside creases, and flipping elsewhere too spread the edge lengths more); beside a
+  // boundary too (on the zigzag cut of an opened bunny the flips took the result farther from
+  // the input: Hausdorff 1.02 L became 1.40 L).
   if (!((vertexFlags_[a] | vertexFlags_[b] | vertexFlags_[c] | vertexFlags_[d]) & kFeatureVertex)) return false;
+  if (boundaryVertex(a) || boundaryVertex(b) || boundaryVertex(c) || boundaryVertex(d)) return false;
   const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const double before = std::min(minAngle(pa, pb, pc), minAngle(pb, pa, pd));
   if (before >= kSmallAngle) return false;
