@@ -1,9 +1,13 @@
 // Isotropic remeshing (Botsch & Kobbelt 2004, "A Remeshing Approach to Multiresolution
 // Modeling", section 4): each iteration splits edges longer than 4/3·L at their midpoints,
 // collapses edges shorter than 4/5·L unless that makes an edge longer than 4/3·L, flips edges
-// where that brings the four vertices' valences closer to 6 (4 on boundaries), and relaxes every
-// vertex toward the centroid of its neighbours within its tangent plane, then projects it back
-// onto the input surface (nearest point, through a BVH built once over the input's triangles).
+// where that brings the four vertices' valences closer to 6 (4 on boundaries), then, beside
+// creases, flips edges of triangles with an angle below 35° where that raises the pair's
+// smallest angle (the max-min-angle criterion of Delaunay triangulations, Lawson 1977; without
+// it thin triangles stayed between nearby creases, where collapses are refused), and relaxes
+// every vertex toward the centroid of its neighbours within its tangent plane, then projects it
+// back onto the input surface (nearest point, through a BVH built once over the input's
+// triangles). The angle flips run once more after the last relaxation.
 //
 // Features are the input's boundary edges and, with keep_features, its creases (dihedral angle
 // above feature_angle). Feature edges are split but never flipped, and never collapsed except
@@ -62,6 +66,27 @@ inline double quality(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
 }
 // Collapses and flips do not make triangles of lower quality than this (unless already there).
 constexpr double kMinQuality = 0.2;
+// The smallest interior angle of triangle (a, b, c), in radians: the one opposite the shortest edge.
+inline double minAngle(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const double ab = length2(b - a), bc = length2(c - b), ca = length2(a - c);
+  // The corner opposite the shortest edge, and its two edges.
+  const Vec3d& p = bc <= ab && bc <= ca ? a : ca <= ab ? b : c;
+  const Vec3d& q = &p == &a ? b : &p == &b ? c : a;
+  const Vec3d& r = &p == &a ? c : &p == &b ? a : b;
+  const Vec3d u = q - p, v = r - p;
+  return std::atan2(length(cross(u, v)), dot(u, v));
+}
+// Angle flips act on triangles with an angle below this (radians; 35°): elsewhere the valence
+// flips' connectivity is left as it is.
+constexpr double kSmallAngle = 35 * M_PI / 180;
+// An angle flip must raise the pair's smallest angle by at least this (radians), so that flips
+// cannot cycle on rounding.
+constexpr double kAngleGain = 1e-3;
+// An angle flip may put the new edge's midpoint this far from the input (in units of L) even
+// where the old edge's lay closer.
+constexpr double kFlipOffset = 0.01;
+// Two faces whose normals differ by less than this (cosine of 5°) count as flat for a flip.
+const double kFlatCos = std::cos(5 * M_PI / 180);
 // Below this quality a face counts as degenerate (its corners collinear up to rounding).
 constexpr double kDegenerateQuality = 1e-6;
 
@@ -99,7 +124,9 @@ class Remesher {
   void collapse(uint32_t h, const Vec3d& q);
   void removeEdge(uint32_t h);
   void removeLoop(uint32_t h);
+  bool flipLegal(uint32_t e) const;  // no feature, no doubled edge, no face turned over
   bool flipImproves(uint32_t e) const;
+  bool flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const;
   void flip(uint32_t e);
 
   // Passes.
@@ -107,6 +134,7 @@ class Remesher {
   void splitLongEdges(double hi2);
   void collapseShortEdges(double lo2, double hi2);
   void flipEdges();
+  void flipSmallAngles(double lo2, double hi2);
   void relax();
   Vec3d relaxedPosition(uint32_t v) const;
 
@@ -450,18 +478,11 @@ void Remesher::collapse(uint32_t h, const Vec3d& q) {
   ++stats_.collapses;
 }
 
-bool Remesher::flipImproves(uint32_t e) const {
+bool Remesher::flipLegal(uint32_t e) const {
   if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
   const uint32_t h = 2 * e, o = h + 1;
   const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
-  const int va = int(valence_[a]), vb = int(valence_[b]), vc = int(valence_[c]), vd = int(valence_[d]);
-  const int ta = int(targetValence(a)), tb = int(targetValence(b)), tc = int(targetValence(c)),
-            td = int(targetValence(d));
-  if (va <= 3 || vb <= 3) return false;
-  auto sq = [](int x) { return x * x; };
-  const int before = sq(va - ta) + sq(vb - tb) + sq(vc - tc) + sq(vd - td);
-  const int after = sq(va - 1 - ta) + sq(vb - 1 - tb) + sq(vc + 1 - tc) + sq(vd + 1 - td);
-  if (after >= before) return false;
+  if (valence_[a] <= 3 || valence_[b] <= 3) return false;
   // The edge c–d must not exist already (it would be doubled).
   const uint32_t first = vertexHe_[c];
   uint32_t g = first;
@@ -472,9 +493,59 @@ bool Remesher::flipImproves(uint32_t e) const {
   // Both new faces (d, c, a) and (c, d, b) face the way the old pair did.
   const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const Vec3d old = cross(pb - pa, pc - pa) + cross(pa - pb, pd - pb);
-  if (!(dot(cross(pc - pd, pa - pd), old) > 0 && dot(cross(pd - pc, pb - pc), old) > 0)) return false;
+  return dot(cross(pc - pd, pa - pd), old) > 0 && dot(cross(pd - pc, pb - pc), old) > 0;
+}
+
+bool Remesher::flipImproves(uint32_t e) const {
+  if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
+  const uint32_t h = 2 * e, o = h + 1;
+  const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
+  const int va = int(valence_[a]), vb = int(valence_[b]), vc = int(valence_[c]), vd = int(valence_[d]);
+  const int ta = int(targetValence(a)), tb = int(targetValence(b)), tc = int(targetValence(c)),
+            td = int(targetValence(d));
+  auto sq = [](int x) { return x * x; };
+  const int before = sq(va - ta) + sq(vb - tb) + sq(vc - tc) + sq(vd - td);
+  const int after = sq(va - 1 - ta) + sq(vb - 1 - tb) + sq(vc + 1 - tc) + sq(vd + 1 - td);
+  if (after >= before || !flipLegal(e)) return false;
+  const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
   const double newQuality = std::min(quality(pd, pc, pa), quality(pc, pd, pb));
   return newQuality >= kMinQuality || newQuality >= std::min(quality(pa, pb, pc), quality(pb, pa, pd));
+}
+
+// Whether flipping e, beside a crease, raises the smallest angle of its two faces where one is
+// below kSmallAngle, without bending the surface more (the new pair's dihedral angle no larger
+// than the old, or below 5°), without moving it away from the input, and without a new edge
+// longer than hi (unless the old was longer) or shorter than both lo and the four outer edges
+// (the diagonal of a thin quad may be short, not shorter than its sides).
+bool Remesher::flipRaisesMinAngle(uint32_t e, double lo2, double hi2) const {
+  if (edgeFlags_[e] & (kFeatureEdge | kDeletedEdge)) return false;
+  const uint32_t h = 2 * e, o = h + 1;
+  const uint32_t a = to_[o], b = to_[h], c = to_[next_[h]], d = to_[next_[o]];
+  // Away from the creases the valence flips' connectivity is kept (the small angles measured were
+  // all beside creases, and flipping elsewhere too spread the edge lengths more); beside a
+  // boundary too (on the zigzag cut of an opened bunny the flips took the result farther from
+  // the input: Hausdorff 1.02 L became 1.40 L).
+  if (!((vertexFlags_[a] | vertexFlags_[b] | vertexFlags_[c] | vertexFlags_[d]) & kFeatureVertex)) return false;
+  if (boundaryVertex(a) || boundaryVertex(b) || boundaryVertex(c) || boundaryVertex(d)) return false;
+  const Vec3d pa = pos_[a], pb = pos_[b], pc = pos_[c], pd = pos_[d];
+  const double before = std::min(minAngle(pa, pb, pc), minAngle(pb, pa, pd));
+  if (before >= kSmallAngle) return false;
+  const double after = std::min(minAngle(pd, pc, pa), minAngle(pc, pd, pb));
+  if (after < before + kAngleGain) return false;
+  const double newLength2 = length2(pd - pc);
+  if (newLength2 > std::max(hi2, length2(pb - pa))) return false;
+  const double shortestSide2 = std::min({length2(pc - pa), length2(pc - pb), length2(pd - pa), length2(pd - pb)});
+  if (newLength2 < std::min(lo2, shortestSide2)) return false;
+  const Vec3d n0 = detail::normalizedOrZero(cross(pb - pa, pc - pa)), n1 = detail::normalizedOrZero(cross(pa - pb, pd - pb));
+  const Vec3d m0 = detail::normalizedOrZero(cross(pc - pd, pa - pd)), m1 = detail::normalizedOrZero(cross(pd - pc, pb - pc));
+  if (dot(m0, m1) < std::min(dot(n0, n1), kFlatCos)) return false;
+  if (!flipLegal(e)) return false;
+  // The new edge's midpoint no farther from the input surface than the old edge's, or than 1% of
+  // L: the flip does not move the surface away from the input.
+  const Vec3d oldMid = (pa + pb) * 0.5, newMid = (pc + pd) * 0.5;
+  const double oldOffset2 = length2(surface_->nearest(oldMid).point - oldMid);
+  const double newOffset2 = length2(surface_->nearest(newMid).point - newMid);
+  return newOffset2 <= std::max(oldOffset2, kFlipOffset * kFlipOffset * lo2 / (0.8 * 0.8));
 }
 
 // Edge a→b with faces (a, b, c), (b, a, d) becomes d→c with faces (d, c, a), (c, d, b).
@@ -529,6 +600,15 @@ void Remesher::collapseShortEdges(double lo2, double hi2) {
       }
     }
     if (stats_.collapses == before) break;
+  }
+}
+
+void Remesher::flipSmallAngles(double lo2, double hi2) {
+  for (int pass = 0; pass < 8; ++pass) {
+    const size_t before = stats_.flips;
+    for (uint32_t e = 0; e < edgeFlags_.size(); ++e)
+      if (flipRaisesMinAngle(e, lo2, hi2)) flip(e);
+    if (stats_.flips == before) break;
   }
 }
 
@@ -611,8 +691,11 @@ void Remesher::run(double targetLength) {
     splitLongEdges(hi * hi);
     collapseShortEdges(lo * lo, hi * hi);
     flipEdges();
+    flipSmallAngles(lo * lo, hi * hi);
     for (int step = 0; step < kRelaxationSteps; ++step) relax();
   }
+  // The last relaxation moved vertices after the last flips: its slivers are flipped away too.
+  flipSmallAngles(lo * lo, hi * hi);
 }
 
 PolygonMesh Remesher::output() const {
