@@ -18,6 +18,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <utility>
 
 namespace geri::curvature_detail {
 namespace {
@@ -28,17 +29,30 @@ constexpr size_t kQuadricPoints = 5, kCubicPoints = 12;
 // The slope |∇h| (tan of the tilt between the first frame and the fitted normal) above which to refit.
 constexpr double kRefitSlope = 0.1;
 
-// Σ a_j b_j (c_j). One running sum: the moments' independent sums overlap in the processor anyway,
-// and measured faster than split sums on neighbourhoods of ~18 points.
-inline double columnDot(const double* a, const double* b, size_t count) {
-  double s0 = 0;
-  for (size_t j = 0; j < count; ++j) s0 += a[j] * b[j];
-  return s0;
+// The moments Σ u^p v^q of the normal matrix, as (p, q) pairs by degree 2, 3, ..., maxDegree.
+template <int maxDegree>
+struct MomentTable {
+  static constexpr int kCount = (maxDegree + 1) * (maxDegree + 2) / 2 - 3;
+  int p[kCount] = {}, q[kCount] = {};
+  constexpr MomentTable() {
+    int k = 0;
+    for (int degree = 2; degree <= maxDegree; ++degree)
+      for (int i = 0; i <= degree; ++i, ++k) p[k] = i, q[k] = degree - i;
+  }
+};
+template <int maxDegree>
+inline constexpr MomentTable<maxDegree> kMomentTable{};
+
+// One point's contributions to every moment and every right-hand side, written out in full (a
+// loop over the tables kept each index a memory load: ~10 instructions per product, not 2).
+template <int maxDegree, size_t... moment>
+inline void addMoments(double* sum, const double* powerU, const double* powerV, std::index_sequence<moment...>) {
+  ((sum[moment] += powerU[kMomentTable<maxDegree>.p[moment]] * powerV[kMomentTable<maxDegree>.q[moment]]), ...);
 }
-inline double columnDot(const double* a, const double* b, const double* c, size_t count) {
-  double s0 = 0;
-  for (size_t j = 0; j < count; ++j) s0 += a[j] * b[j] * c[j];
-  return s0;
+template <size_t... term>
+inline void addHeightMoments(double* sum, double height, const double* powerU, const double* powerV,
+                             std::index_sequence<term...>) {
+  ((sum[term] += height * powerU[kHeightExponentU[term]] * powerV[kHeightExponentV[term]]), ...);
 }
 
 }  // namespace
@@ -48,37 +62,42 @@ bool fitHeight(const CurvatureMesh& mesh, uint32_t vertex, const std::vector<uin
                const Vec3d& t2, const Vec3d& n, std::vector<double>& powers, double coefficients[terms]) {
   // The normal matrix of a monomial basis holds only moments Σ u^p v^q (entry (i, k) is the moment
   // of the product of terms i and k): 25 of degree 2 to 6 for the cubic rather than 45 distinct
-  // products, and one moment Σ h u^p v^q per term for the right side. Each is a dot product over
-  // the points of columns u^p and v^q, which vectorises.
+  // products, and one moment Σ h u^p v^q per term for the right side. They are summed point by
+  // point into independent accumulators (one per moment, each in point order), so the sums
+  // overlap in the processor rather than waiting on one another.
   static_assert(terms == kQuadricTerms || terms == kCubicTerms || terms == kQuarticTerms);
   constexpr int maxDegree = terms == kQuarticTerms ? 8 : terms == kCubicTerms ? 6 : 4;
+  constexpr int momentCount = MomentTable<maxDegree>::kCount;
   const size_t count = neighbours.size();
-  powers.resize((2 * (maxDegree + 1) + 1) * count);
-  double* powerU[maxDegree + 1];
-  double* powerV[maxDegree + 1];
-  for (int p = 0; p <= maxDegree; ++p) {
-    powerU[p] = powers.data() + size_t(p) * count;
-    powerV[p] = powers.data() + size_t(maxDegree + 1 + p) * count;
-  }
-  double* height = powers.data() + size_t(2 * (maxDegree + 1)) * count;
+  powers.resize(3 * count);
+  double* offsetU = powers.data();
+  double* offsetV = offsetU + count;
+  double* height = offsetV + count;
   const Vec3d x = mesh.position(vertex);
   double spreadU = 0, spreadV = 0;
   for (size_t j = 0; j < count; ++j) {
     const Vec3d d = mesh.position(neighbours[j]) - x;
     const double u = dot(d, t1), v = dot(d, t2), h = dot(d, n);
-    powerU[0][j] = powerV[0][j] = 1;
-    powerU[1][j] = u;
-    powerV[1][j] = v;
+    offsetU[j] = u;
+    offsetV[j] = v;
     height[j] = h;
     spreadU += u * u;
     spreadV += v * v;
   }
   if (!(spreadU > 0) || !(spreadV > 0)) return false;
-  for (int p = 2; p <= maxDegree; ++p)
-    for (size_t j = 0; j < count; ++j) {
-      powerU[p][j] = powerU[p - 1][j] * powerU[1][j];
-      powerV[p][j] = powerV[p - 1][j] * powerV[1][j];
+  double momentSum[momentCount] = {}, heightSum[terms] = {};
+  for (size_t j = 0; j < count; ++j) {
+    double powerU[maxDegree + 1], powerV[maxDegree + 1];
+    powerU[0] = powerV[0] = 1;
+    powerU[1] = offsetU[j];
+    powerV[1] = offsetV[j];
+    for (int p = 2; p <= maxDegree; ++p) {
+      powerU[p] = powerU[p - 1] * powerU[1];
+      powerV[p] = powerV[p - 1] * powerV[1];
     }
+    addMoments<maxDegree>(momentSum, powerU, powerV, std::make_index_sequence<momentCount>());
+    addHeightMoments(heightSum, height[j], powerU, powerV, std::make_index_sequence<terms>());
+  }
   // In units of the neighbourhood's RMS extent along each axis, ρ_u and ρ_v, the normal equations
   // are well scaled however stretched the neighbourhood: the moment Σ u^p v^q scales by
   // ρ_u^−p ρ_v^−q; heights are in units of ρ = √(ρ_u ρ_v).
@@ -91,16 +110,15 @@ bool fitHeight(const CurvatureMesh& mesh, uint32_t vertex, const std::vector<uin
     powerOfScaleV[k] = powerOfScaleV[k - 1] * scaleV;
   }
   double moment[maxDegree + 1][maxDegree + 1] = {};
-  for (int degree = 2; degree <= maxDegree; ++degree)
-    for (int p = 0; p <= degree; ++p) {
-      const int q = degree - p;
-      moment[p][q] = columnDot(powerU[p], powerV[q], count) * powerOfScaleU[p] * powerOfScaleV[q];
-    }
+  for (int k = 0; k < momentCount; ++k) {
+    const int p = kMomentTable<maxDegree>.p[k], q = kMomentTable<maxDegree>.q[k];
+    moment[p][q] = momentSum[k] * powerOfScaleU[p] * powerOfScaleV[q];
+  }
   double m[terms * terms], rhs[terms];
   for (int i = 0; i < terms; ++i) {
     const int pu = kHeightExponentU[i], pv = kHeightExponentV[i];
     for (int k = 0; k < terms; ++k) m[i * terms + k] = moment[pu + kHeightExponentU[k]][pv + kHeightExponentV[k]];
-    rhs[i] = columnDot(height, powerU[pu], powerV[pv], count) * powerOfScaleU[pu] * powerOfScaleV[pv] * scaleH;
+    rhs[i] = heightSum[i] * powerOfScaleU[pu] * powerOfScaleV[pv] * scaleH;
   }
   if (!solveSymmetricPositive<terms>(m, rhs, 1e-10)) return false;
   // h/ρ = Σ c'·(u/ρ_u)^p (v/ρ_v)^q: the coefficient of u^p v^q is c'·ρ_u^−p ρ_v^−q·ρ.

@@ -132,24 +132,32 @@ double angleBetweenUnit(const Vec3d& a, const Vec3d& b) {
   return std::atan2(length(cross(a, b)), dot(a, b));
 }
 
-// The other two vertices of each of v's triangles, as (neighbour, local triangle) pairs sorted by
-// neighbour: a neighbour appearing once is across a boundary edge, twice across a manifold edge.
-void edgeSides(const CurvatureMesh& mesh, uint32_t v, std::vector<std::pair<uint32_t, uint32_t>>& sides) {
+// The other two vertices of each of v's triangles, as keys neighbour·2³² + local triangle, sorted
+// (so by neighbour): a neighbour appearing once is across a boundary edge, twice across a manifold
+// edge. One integer per side compares in one instruction, where a pair took two.
+inline uint32_t sideNeighbour(uint64_t side) { return uint32_t(side >> 32); }
+inline uint32_t sideTriangle(uint64_t side) { return uint32_t(side); }
+void edgeSides(const CurvatureMesh& mesh, uint32_t v, std::vector<uint64_t>& sides) {
   sides.clear();
   for (uint32_t i = mesh.cornerStart[v]; i < mesh.cornerStart[v + 1]; ++i) {
     const uint32_t c = mesh.corners[i], t = c / 3, j = c % 3;
     const uint32_t next = mesh.triangles[3 * t + (j + 1) % 3], prev = mesh.triangles[3 * t + (j + 2) % 3];
     if (next == v || prev == v || next == prev) continue;
-    sides.emplace_back(next, i - mesh.cornerStart[v]);
-    sides.emplace_back(prev, i - mesh.cornerStart[v]);
+    const uint64_t local = i - mesh.cornerStart[v];
+    sides.push_back(uint64_t(next) << 32 | local);
+    sides.push_back(uint64_t(prev) << 32 | local);
   }
   if (sides.size() > 32) {
     std::sort(sides.begin(), sides.end());
     return;
   }
   // Insertion sort: usually a dozen entries.
-  for (size_t i = 1; i < sides.size(); ++i)
-    for (size_t j = i; j > 0 && sides[j] < sides[j - 1]; --j) std::swap(sides[j], sides[j - 1]);
+  for (size_t i = 1; i < sides.size(); ++i) {
+    const uint64_t side = sides[i];
+    size_t j = i;
+    for (; j > 0 && side < sides[j - 1]; --j) sides[j] = sides[j - 1];
+    sides[j] = side;
+  }
 }
 
 }  // namespace
@@ -197,8 +205,11 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
     mesh.integralAbsMean.resize(vertexCount);
     mesh.meanCurvatureNormals.resize(vertexCount);
   }
+  // Each vertex's ring is written in this pass to room for two neighbours per corner (its most),
+  // then packed once the sizes are known: sorting the sides again costs more than the copy.
+  detail::LargeVector<uint32_t> roomyRing(mesh.corners.size() * 2);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 1024), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<std::pair<uint32_t, uint32_t>> sides;
+    std::vector<uint64_t> sides;
     std::vector<Vec3d> faceNormals;
     for (size_t vi = r.begin(); vi < r.end(); ++vi) {
       const uint32_t v = uint32_t(vi);
@@ -233,15 +244,17 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
       uint32_t count = 0;
       bool boundary = false;
       double absMean = 0;
+      uint32_t* ringOut = roomyRing.data() + 2 * size_t(mesh.cornerStart[v]);
       for (size_t i = 0; i < sides.size();) {
+        const uint32_t neighbour = sideNeighbour(sides[i]);
         size_t j = i + 1;
-        while (j < sides.size() && sides[j].first == sides[i].first) ++j;
-        ++count;
+        while (j < sides.size() && sideNeighbour(sides[j]) == neighbour) ++j;
+        ringOut[count++] = neighbour;
         if (j - i == 2 && integrals) {
-          const Vec3d& n1 = faceNormals[sides[i].second];
-          const Vec3d& n2 = faceNormals[sides[i + 1].second];
+          const Vec3d& n1 = faceNormals[sideTriangle(sides[i])];
+          const Vec3d& n2 = faceNormals[sideTriangle(sides[i + 1])];
           if (dot(n1, n1) > 0 && dot(n2, n2) > 0)
-            absMean += 0.25 * length(mesh.position(sides[i].first) - x) * angleBetweenUnit(n1, n2);
+            absMean += 0.25 * length(mesh.position(neighbour) - x) * angleBetweenUnit(n1, n2);
         } else if (j - i == 1) {
           boundary = true;  // (three or more triangles: a non-manifold edge, which adds nothing)
         }
@@ -260,16 +273,12 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
   });
   for (size_t v = 0; v < vertexCount; ++v) mesh.ringStart[v + 1] += mesh.ringStart[v];
 
-  // Pass 2: the rings themselves.
+  // Pass 2: the rings packed.
   mesh.ring.resize(mesh.ringStart[vertexCount]);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 2048), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<std::pair<uint32_t, uint32_t>> sides;
-    for (size_t vi = r.begin(); vi < r.end(); ++vi) {
-      edgeSides(mesh, uint32_t(vi), sides);
-      uint32_t* out = mesh.ring.data() + mesh.ringStart[vi];
-      for (size_t i = 0; i < sides.size(); ++i)
-        if (i == 0 || sides[i].first != sides[i - 1].first) *out++ = sides[i].first;
-    }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v)
+      std::copy_n(roomyRing.data() + 2 * size_t(mesh.cornerStart[v]), mesh.ringStart[v + 1] - mesh.ringStart[v],
+                  mesh.ring.data() + mesh.ringStart[v]);
   });
   return mesh;
 }
