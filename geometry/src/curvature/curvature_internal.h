@@ -37,9 +37,13 @@ bool solveSymmetricPositive(double* a, double* b, double relativePivot = 1e-12) 
   const double smallest = relativePivot * largest;
   // A = L·D·Lᵀ, column by column: d_j and column j of L from row j's entries left of the
   // diagonal, which are already L's (l_jk stored in place of a_jk) by the time they are read.
+  // (Loops unrolled in full: n is at most 14, and with every index a constant the factors stay in
+  // registers; the arithmetic, and so every bit of the result, is the same.)
   double rowTimesD[n > 0 ? n : 1];  // l_jk·d_k of the current row j
+#pragma GCC unroll 16
   for (int j = 0; j < n; ++j) {
     double d = a[j * n + j];
+#pragma GCC unroll 16
     for (int k = 0; k < j; ++k) {
       rowTimesD[k] = a[j * n + k] * a[k * n + k];
       d -= a[j * n + k] * rowTimesD[k];
@@ -47,16 +51,23 @@ bool solveSymmetricPositive(double* a, double* b, double relativePivot = 1e-12) 
     if (!(d > smallest)) return false;
     a[j * n + j] = d;
     const double inverse = 1 / d;
+#pragma GCC unroll 16
     for (int i = j + 1; i < n; ++i) {
       double s = a[i * n + j];
+#pragma GCC unroll 16
       for (int k = 0; k < j; ++k) s -= a[i * n + k] * rowTimesD[k];
       a[i * n + j] = s * inverse;
     }
   }
+#pragma GCC unroll 16
   for (int i = 0; i < n; ++i)  // L y = b
+#pragma GCC unroll 16
     for (int k = 0; k < i; ++k) b[i] -= a[i * n + k] * b[k];
+#pragma GCC unroll 16
   for (int i = 0; i < n; ++i) b[i] /= a[i * n + i];  // D z = y
+#pragma GCC unroll 16
   for (int i = n - 1; i >= 0; --i)                   // Lᵀ x = z
+#pragma GCC unroll 16
     for (int k = i + 1; k < n; ++k) b[i] -= a[k * n + i] * b[k];
   return true;
 }
