@@ -64,36 +64,38 @@ CurvatureField estimateCurvature(const std::vector<Vec3f>& positions, const std:
   const CurvatureMesh mesh = buildCurvatureMesh(positions, triangles, options.discrete);
   const size_t vertexCount = mesh.vertexCount;
   CurvatureField field;
-  field.valid.assign(vertexCount, 1);
+  assignOnHugePages(field.valid, vertexCount, uint8_t(1));
 
-  std::vector<uint8_t> hasArea(vertexCount);
-  for (size_t v = 0; v < vertexCount; ++v) hasArea[v] = mesh.vertexAreas[v] > 0 ? 1 : 0;
-
+  std::vector<uint8_t> hasArea;
+  assignOnHugePages(hasArea, vertexCount, uint8_t(0));
   if (options.discrete) {
-    field.gaussianCurvature.assign(vertexCount, 0.0);
-    field.meanCurvature.assign(vertexCount, 0.0);
-    field.absMeanCurvature.assign(vertexCount, 0.0);
-    field.absPrincipalSum.assign(vertexCount, 0.0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 2048), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t v = r.begin(); v < r.end(); ++v) {
-        if (!hasArea[v]) continue;
-        const double area = mesh.vertexAreas[v];
-        const bool boundary = mesh.boundary[v] != 0;
-        // The cotangent Laplacian Δx = (1/2S) Σ (cot α + cot β)(x_j − x_i) = −2H·n (Meyer et al. 2003, Eq. 8).
-        const Vec3d laplacian = mesh.meanCurvatureNormals[v] * (1 / area);
-        const double along = dot(laplacian, mesh.vertexNormals[v]);
-        // Inside: ½‖Δx‖ signed by the normal. On a boundary Δx also has a large tangential part
-        // (the missing triangles), so only its normal part −½⟨Δx, n⟩ is used.
-        field.meanCurvature[v] = boundary ? -0.5 * along : (along > 0 ? -0.5 : 0.5) * length(laplacian);
-        field.gaussianCurvature[v] = ((boundary ? M_PI : 2 * M_PI) - mesh.angleSums[v]) / area;
-        field.absMeanCurvature[v] = mesh.integralAbsMean[v] / area;
-        field.absPrincipalSum[v] =
-            absolutePrincipalCurvatureSum(mesh.angleSums[v], boundary, mesh.integralAbsMean[v], area);
-      }
-    });
+    assignOnHugePages(field.gaussianCurvature, vertexCount, 0.0);
+    assignOnHugePages(field.meanCurvature, vertexCount, 0.0);
+    assignOnHugePages(field.absMeanCurvature, vertexCount, 0.0);
+    assignOnHugePages(field.absPrincipalSum, vertexCount, 0.0);
+  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertexCount, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v) {
+      hasArea[v] = mesh.vertexAreas[v] > 0 ? 1 : 0;
+      if (!hasArea[v] || !options.discrete) continue;
+      const double area = mesh.vertexAreas[v];
+      const bool boundary = mesh.boundary[v] != 0;
+      // The cotangent Laplacian Δx = (1/2S) Σ (cot α + cot β)(x_j − x_i) = −2H·n (Meyer et al. 2003, Eq. 8).
+      const Vec3d laplacian = mesh.meanCurvatureNormals[v] * (1 / area);
+      const double along = dot(laplacian, mesh.vertexNormals[v]);
+      // Inside: ½‖Δx‖ signed by the normal. On a boundary Δx also has a large tangential part
+      // (the missing triangles), so only its normal part −½⟨Δx, n⟩ is used.
+      field.meanCurvature[v] = boundary ? -0.5 * along : (along > 0 ? -0.5 : 0.5) * length(laplacian);
+      field.gaussianCurvature[v] = ((boundary ? M_PI : 2 * M_PI) - mesh.angleSums[v]) / area;
+      field.absMeanCurvature[v] = mesh.integralAbsMean[v] / area;
+      field.absPrincipalSum[v] =
+          absolutePrincipalCurvatureSum(mesh.angleSums[v], boundary, mesh.integralAbsMean[v], area);
+    }
+  });
+  if (options.discrete) {
     smooth(mesh, hasArea, options.smoothingIterations,
            {&field.gaussianCurvature, &field.meanCurvature, &field.absMeanCurvature, &field.absPrincipalSum});
-    for (size_t v = 0; v < vertexCount; ++v) field.valid[v] &= hasArea[v];
+    field.valid = hasArea;
   }
 
   PrincipalField principal;

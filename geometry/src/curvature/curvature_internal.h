@@ -8,6 +8,8 @@
 #include "common/huge_page_allocator.h"
 #include "common/vec3d.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +24,22 @@ using detail::dot;
 using detail::length;
 using detail::normalizedOrZero;
 using detail::toVec3f;
+
+// values.assign(count, value) on memory advised for transparent huge pages: the result's vectors
+// are std::vectors (curvature.h), and on the virtual machines measured each first touch of a 4 KiB
+// page costs microseconds (see huge_page_allocator.h), paid serially inside assign(). The whole
+// 2 MiB pages inside the fresh allocation fault 512 times fewer; the edges stay small pages.
+template <class T>
+void assignOnHugePages(std::vector<T>& values, size_t count, const T& value) {
+  values.clear();
+  values.shrink_to_fit();
+  values.reserve(count);
+  constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(values.data()) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(values.data() + count)) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+  values.assign(count, value);
+}
 
 // A unit vector perpendicular to the unit vector n (Frisvad-style branch on the largest axis).
 Vec3d anyPerpendicular(const Vec3d& n);
@@ -158,7 +176,7 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
 // Scratch for gatherNeighbourhood, one per thread: a vertex is taken once per call because its
 // stamp then equals the call's generation.
 struct NeighbourhoodScratch {
-  std::vector<uint32_t> stamp;
+  detail::LargeVector<uint32_t> stamp;
   uint32_t generation = 0;
 };
 
@@ -177,12 +195,12 @@ struct PrincipalField {
   std::vector<uint8_t> valid;
   // Every field sized for `vertexCount` vertices (normal only when asked for).
   void resize(size_t vertexCount, bool withNormals) {
-    k1.resize(vertexCount);
-    k2.resize(vertexCount);
-    dir1.resize(vertexCount);
-    dir2.resize(vertexCount);
-    valid.resize(vertexCount);
-    if (withNormals) normal.resize(vertexCount);
+    assignOnHugePages(k1, vertexCount, 0.0);
+    assignOnHugePages(k2, vertexCount, 0.0);
+    assignOnHugePages(dir1, vertexCount, Vec3f());
+    assignOnHugePages(dir2, vertexCount, Vec3f());
+    assignOnHugePages(valid, vertexCount, uint8_t(0));
+    if (withNormals) assignOnHugePages(normal, vertexCount, Vec3d());
   }
 };
 

@@ -286,7 +286,7 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
 void gatherNeighbourhood(const CurvatureMesh& mesh, uint32_t v, int rings, NeighbourhoodScratch& scratch,
                          std::vector<uint32_t>& out) {
   out.clear();
-  std::vector<uint32_t>& stamp = scratch.stamp;
+  detail::LargeVector<uint32_t>& stamp = scratch.stamp;
   if (stamp.size() != mesh.vertexCount || scratch.generation == UINT32_MAX) {
     stamp.assign(mesh.vertexCount, 0);
     scratch.generation = 0;
