@@ -224,6 +224,8 @@ class Simplifier {
   // The spokes of x (up to kMaxSpokes: valence ≤ 64), each marked whether its edge is a feature.
   size_t featureSpokes(uint32_t x, Spoke* spokes) const;
   int countFeatureEdges(uint32_t x) const;
+  // The number of distinct neighbours whose spoke is a feature.
+  static int featureEdgeCount(const Spoke* spokes, size_t n);
   uint32_t cornerOf(uint32_t face, uint32_t vertex) const {
     const auto& t = tris_[face];
     return 3 * face + (t[0] == vertex ? 0 : (t[1] == vertex ? 1 : 2));
@@ -441,9 +443,11 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
         q += Quadric::plane(n, -dot(n, p0), 0.5 * len * faceWeight_);
         return true;
       };
+      int features = 3;  // (countFeatureEdges' figure for a hub)
       if (2 * valence_[v] <= kMaxSpokes) {
         Spoke spokes[kMaxSpokes];
         const size_t n = featureSpokes(v, spokes);
+        features = featureEdgeCount(spokes, n);
         for (size_t i = 0; i < n; i += 2) {  // two spokes per face
           Vec3d normal;
           if (!facePlane(spokes[i].face, normal)) continue;
@@ -463,7 +467,7 @@ void Simplifier::load(const PolygonMesh& mesh, const std::string& source) {
         }
       }
       quadrics_[v] = q;
-      featureCount_[v] = uint8_t(std::min(countFeatureEdges(v), 255));
+      featureCount_[v] = uint8_t(std::min(features, 255));
     }
   });
 
@@ -566,7 +570,9 @@ bool Simplifier::isFeatureEdge(uint32_t a, uint32_t b) const {
 
 size_t Simplifier::featureSpokes(uint32_t x, Spoke* spokes) const {
   // Spokes (neighbour, face), two per face; an edge is a feature unless its neighbour appears in
-  // exactly two faces that agree on material and UVs.
+  // exactly two faces that agree on material and UVs. Neighbours are matched through the spokes
+  // sorted by neighbour (keys neighbour·2³² + spoke), linear after the sort where comparing every
+  // pair of spokes was quadratic in the valence (a fifth of the whole QEM run on a closed mesh).
   size_t n = 0;
   for (uint32_t f : facesOf(x)) {
     const auto& t = tris_[f];
@@ -574,31 +580,36 @@ size_t Simplifier::featureSpokes(uint32_t x, Spoke* spokes) const {
     spokes[n++] = {t[(k + 1) % 3], f, false};
     spokes[n++] = {t[(k + 2) % 3], f, false};
   }
+  uint64_t order[kMaxSpokes];
   for (size_t i = 0; i < n; ++i) {
-    size_t seen = 0, match = 0;
-    for (size_t j = 0; j < n; ++j) {
-      if (j != i && spokes[j].other == spokes[i].other) ++seen, match = j;
-    }
-    if (seen != 1) {
-      spokes[i].feature = true;
+    const uint64_t key = uint64_t(spokes[i].other) << 32 | i;
+    size_t j = i;
+    for (; j > 0 && key < order[j - 1]; --j) order[j] = order[j - 1];
+    order[j] = key;
+  }
+  for (size_t i = 0; i < n;) {
+    size_t end = i + 1;
+    while (end < n && (order[end] >> 32) == (order[i] >> 32)) ++end;
+    if (end - i != 2) {
+      for (size_t j = i; j < end; ++j) spokes[uint32_t(order[j])].feature = true;
+      i = end;
       continue;
     }
-    if (match < i) continue;
-    const uint32_t f = spokes[i].face, g = spokes[match].face, y = spokes[i].other;
+    Spoke& first = spokes[uint32_t(order[i])];
+    Spoke& second = spokes[uint32_t(order[i + 1])];
+    const uint32_t f = first.face, g = second.face, y = first.other;
     bool feature = !faceMaterials_.empty() && faceMaterials_[f] != faceMaterials_[g];
     if (!cornerUvs_.empty()) {
       feature |= cornerUvs_[cornerOf(f, x)] != cornerUvs_[cornerOf(g, x)];
       feature |= cornerUvs_[cornerOf(f, y)] != cornerUvs_[cornerOf(g, y)];
     }
-    spokes[i].feature = spokes[match].feature = feature;
+    first.feature = second.feature = feature;
+    i = end;
   }
   return n;
 }
 
-int Simplifier::countFeatureEdges(uint32_t x) const {
-  if (2 * valence_[x] > kMaxSpokes) return 3;  // a hub this large stays put
-  Spoke spokes[kMaxSpokes];
-  const size_t n = featureSpokes(x, spokes);
+int Simplifier::featureEdgeCount(const Spoke* spokes, size_t n) {
   int count = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!spokes[i].feature) continue;
@@ -607,6 +618,12 @@ int Simplifier::countFeatureEdges(uint32_t x) const {
     count += first;
   }
   return count;
+}
+
+int Simplifier::countFeatureEdges(uint32_t x) const {
+  if (2 * valence_[x] > kMaxSpokes) return 3;  // a hub this large stays put
+  Spoke spokes[kMaxSpokes];
+  return featureEdgeCount(spokes, featureSpokes(x, spokes));
 }
 
 // The fan of x into fan_, optionally after the virtual collapse `virt` (whose removed faces
