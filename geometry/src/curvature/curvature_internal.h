@@ -8,6 +8,8 @@
 #include "common/huge_page_allocator.h"
 #include "common/vec3d.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +25,22 @@ using detail::length;
 using detail::normalizedOrZero;
 using detail::toVec3f;
 
+// values.assign(count, value) on memory advised for transparent huge pages: the result's vectors
+// are std::vectors (curvature.h), and on the virtual machines measured each first touch of a 4 KiB
+// page costs microseconds (see huge_page_allocator.h), paid serially inside assign(). The whole
+// 2 MiB pages inside the fresh allocation fault 512 times fewer; the edges stay small pages.
+template <class T>
+void assignOnHugePages(std::vector<T>& values, size_t count, const T& value) {
+  values.clear();
+  values.shrink_to_fit();
+  values.reserve(count);
+  constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(values.data()) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(values.data() + count)) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+  values.assign(count, value);
+}
+
 // A unit vector perpendicular to the unit vector n (Frisvad-style branch on the largest axis).
 Vec3d anyPerpendicular(const Vec3d& n);
 
@@ -37,9 +55,13 @@ bool solveSymmetricPositive(double* a, double* b, double relativePivot = 1e-12) 
   const double smallest = relativePivot * largest;
   // A = L·D·Lᵀ, column by column: d_j and column j of L from row j's entries left of the
   // diagonal, which are already L's (l_jk stored in place of a_jk) by the time they are read.
+  // (Loops unrolled in full: n is at most 14, and with every index a constant the factors stay in
+  // registers; the arithmetic, and so every bit of the result, is the same.)
   double rowTimesD[n > 0 ? n : 1];  // l_jk·d_k of the current row j
+#pragma GCC unroll 16
   for (int j = 0; j < n; ++j) {
     double d = a[j * n + j];
+#pragma GCC unroll 16
     for (int k = 0; k < j; ++k) {
       rowTimesD[k] = a[j * n + k] * a[k * n + k];
       d -= a[j * n + k] * rowTimesD[k];
@@ -47,16 +69,23 @@ bool solveSymmetricPositive(double* a, double* b, double relativePivot = 1e-12) 
     if (!(d > smallest)) return false;
     a[j * n + j] = d;
     const double inverse = 1 / d;
+#pragma GCC unroll 16
     for (int i = j + 1; i < n; ++i) {
       double s = a[i * n + j];
+#pragma GCC unroll 16
       for (int k = 0; k < j; ++k) s -= a[i * n + k] * rowTimesD[k];
       a[i * n + j] = s * inverse;
     }
   }
+#pragma GCC unroll 16
   for (int i = 0; i < n; ++i)  // L y = b
+#pragma GCC unroll 16
     for (int k = 0; k < i; ++k) b[i] -= a[i * n + k] * b[k];
+#pragma GCC unroll 16
   for (int i = 0; i < n; ++i) b[i] /= a[i * n + i];  // D z = y
+#pragma GCC unroll 16
   for (int i = n - 1; i >= 0; --i)                   // Lᵀ x = z
+#pragma GCC unroll 16
     for (int k = i + 1; k < n; ++k) b[i] -= a[k * n + i] * b[k];
   return true;
 }
@@ -147,7 +176,7 @@ CurvatureMesh buildCurvatureMesh(const std::vector<Vec3f>& positions, const std:
 // Scratch for gatherNeighbourhood, one per thread: a vertex is taken once per call because its
 // stamp then equals the call's generation.
 struct NeighbourhoodScratch {
-  std::vector<uint32_t> stamp;
+  detail::LargeVector<uint32_t> stamp;
   uint32_t generation = 0;
 };
 
@@ -166,12 +195,12 @@ struct PrincipalField {
   std::vector<uint8_t> valid;
   // Every field sized for `vertexCount` vertices (normal only when asked for).
   void resize(size_t vertexCount, bool withNormals) {
-    k1.resize(vertexCount);
-    k2.resize(vertexCount);
-    dir1.resize(vertexCount);
-    dir2.resize(vertexCount);
-    valid.resize(vertexCount);
-    if (withNormals) normal.resize(vertexCount);
+    assignOnHugePages(k1, vertexCount, 0.0);
+    assignOnHugePages(k2, vertexCount, 0.0);
+    assignOnHugePages(dir1, vertexCount, Vec3f());
+    assignOnHugePages(dir2, vertexCount, Vec3f());
+    assignOnHugePages(valid, vertexCount, uint8_t(0));
+    if (withNormals) assignOnHugePages(normal, vertexCount, Vec3d());
   }
 };
 
