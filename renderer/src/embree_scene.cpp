@@ -186,11 +186,17 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, int timeSteps) : timeS
       geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
           geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
-      auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-          geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangleCount()));
+      // The triangles are Embree's index buffer as they are (12 bytes a triangle not copied; the
+      // scene outlives this structure, as records_' object pointers already require). The
+      // vertices are copied: a shared vertex buffer must be readable 16 bytes at a time at its
+      // last element, which the mesh's array does not promise.
+      if (mesh.triangleCount() > 0)
+        rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles.data(), 0,
+                                   3 * sizeof(uint32_t), mesh.triangleCount());
+      else
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), 0);
       throwIfFailed("allocating geometry buffers");
       std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
-      std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(uint32_t));
       for (size_t k = 0; k < mesh.positions.size() && !object.moves(); ++k) {
         lo = min(lo, mesh.positions[k]);
         hi = max(hi, mesh.positions[k]);
