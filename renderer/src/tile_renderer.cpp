@@ -1,5 +1,6 @@
 #include "tile_renderer.h"
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 
@@ -12,6 +13,30 @@ inline uint32_t lensPattern(uint32_t pattern) { return pattern * 0x9e3779b9u + 0
 // ... and of its time samples under motion blur.
 inline uint32_t timePattern(uint32_t pattern) { return pattern * 0x85ebca6bu + 0x165667b1u; }
 
+// Camera rays are traced in packets of this many (Embree's 8-wide packets are native on AVX2 and
+// AVX-512 builds; 16-wide ones are emulated in Debian's).
+constexpr uint32_t kCameraPacket = 8;
+
+// Lane i of an 8-ray packet set to, or read as, one ray and its hit.
+inline void setLane(RTCRayHit8& p, uint32_t i, const RTCRayHit& r) {
+  p.ray.org_x[i] = r.ray.org_x, p.ray.org_y[i] = r.ray.org_y, p.ray.org_z[i] = r.ray.org_z;
+  p.ray.dir_x[i] = r.ray.dir_x, p.ray.dir_y[i] = r.ray.dir_y, p.ray.dir_z[i] = r.ray.dir_z;
+  p.ray.tnear[i] = r.ray.tnear, p.ray.tfar[i] = r.ray.tfar, p.ray.time[i] = r.ray.time;
+  p.ray.mask[i] = r.ray.mask, p.ray.id[i] = r.ray.id, p.ray.flags[i] = r.ray.flags;
+  p.hit.geomID[i] = r.hit.geomID, p.hit.instID[0][i] = r.hit.instID[0];
+}
+inline RTCRayHit laneOf(const RTCRayHit8& p, uint32_t i) {
+  RTCRayHit r;
+  r.ray.org_x = p.ray.org_x[i], r.ray.org_y = p.ray.org_y[i], r.ray.org_z = p.ray.org_z[i];
+  r.ray.dir_x = p.ray.dir_x[i], r.ray.dir_y = p.ray.dir_y[i], r.ray.dir_z = p.ray.dir_z[i];
+  r.ray.tnear = p.ray.tnear[i], r.ray.tfar = p.ray.tfar[i], r.ray.time = p.ray.time[i];
+  r.ray.mask = p.ray.mask[i], r.ray.id = p.ray.id[i], r.ray.flags = p.ray.flags[i];
+  r.hit.Ng_x = p.hit.Ng_x[i], r.hit.Ng_y = p.hit.Ng_y[i], r.hit.Ng_z = p.hit.Ng_z[i];
+  r.hit.u = p.hit.u[i], r.hit.v = p.hit.v[i];
+  r.hit.primID = p.hit.primID[i], r.hit.geomID = p.hit.geomID[i], r.hit.instID[0] = p.hit.instID[0][i];
+  return r;
+}
+
 }  // namespace
 
 TileRenderer::TileRenderer(const Scene& scene, const FrameState& state, int frame, const EmbreeScene& embree,
@@ -22,6 +47,7 @@ TileRenderer::TileRenderer(const Scene& scene, const FrameState& state, int fram
       attributes_(attributeSources(scene, layout)),
       cryptomatte_(scene, layout),
       image_(image),
+      embree_(embree),
       camera_(state.camera, scene.render.width, scene.render.height),
       grid_(uint32_t(scene.render.spp)),
       shadowRays_(shadowRays),
@@ -64,46 +90,92 @@ size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurfac
   if constexpr (kMattes) cryptomatte_.clear(mattes);
   TraceContext context;
   rtcInitIntersectContext(&context.rtc);
+  // The pixel's camera rays start at one point (or one lens) and part by less than a pixel: a
+  // packet of them is as coherent as rays get, which Embree is told (the flag is worth ~1.5x over
+  // single rays on primary rays; bench_render measures it). Secondary and shadow rays stay single.
+  RTCIntersectContext coherent;
+  rtcInitIntersectContext(&coherent);
+  coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
 
-  for (uint32_t s = 0; s < grid_.count; ++s) {
-    const Vec2f u = cmjSample(s, grid_, pattern);
-    const float dx = filterOffset(rs.filter, u.x), dy = filterOffset(rs.filter, u.y);
-    // Under motion blur, the sample's moment in the shutter: stratified over the pixel's samples
-    // (one axis of a third pattern), shared by every ray the sample spawns.
-    const PerspectiveCamera* camera = &camera_;
-    std::optional<PerspectiveCamera> movingCamera;
-    if (motionBlur_) {
-      context.time = cmjSample(s, grid_, timePattern(pattern)).x;
-      if (cameraMoves_) {
-        movingCamera.emplace(cameraAt(scene_, shutterOpenSeconds_ + double(context.time) * shutterSeconds_),
-                             rs.width, rs.height);
-        camera = &*movingCamera;
+  // One packet's camera samples: generated first, traced together, then shaded and added to the
+  // film in sample order (so the sums, and the image, are those of one sample at a time).
+  struct CameraSample {
+    float dx, dy, time;
+    Vec3f origin, direction;
+    const PerspectiveCamera* camera;
+  };
+  CameraSample lane[kCameraPacket];
+  std::optional<PerspectiveCamera> movingCamera[kCameraPacket];
+  RTCRayHit8 packet;
+  for (uint32_t first = 0; first < grid_.count; first += kCameraPacket) {
+    const uint32_t n = std::min(kCameraPacket, grid_.count - first);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t s = first + i;
+      CameraSample& c = lane[i];
+      const Vec2f u = cmjSample(s, grid_, pattern);
+      c.dx = filterOffset(rs.filter, u.x), c.dy = filterOffset(rs.filter, u.y);
+      // Under motion blur, the sample's moment in the shutter: stratified over the pixel's samples
+      // (one axis of a third pattern), shared by every ray the sample spawns.
+      c.time = 0;
+      c.camera = &camera_;
+      if (motionBlur_) {
+        c.time = cmjSample(s, grid_, timePattern(pattern)).x;
+        if (cameraMoves_) {
+          movingCamera[i].emplace(cameraAt(scene_, shutterOpenSeconds_ + double(c.time) * shutterSeconds_),
+                                  rs.width, rs.height);
+          c.camera = &*movingCamera[i];
+        }
+      }
+      if (c.camera->thinLens()) {
+        // The lens point from a second stratified pattern of the same pixel, decorrelated from the
+        // film positions by its own key, so both the film and the lens samples are stratified.
+        const Vec2f lens = cmjSample(s, grid_, lensPattern(pattern));
+        c.camera->generateRay(float(x) + 0.5f + c.dx, float(y) + 0.5f + c.dy, lens.x, lens.y, c.origin, c.direction);
+      } else {
+        c.camera->generateRay(float(x) + 0.5f + c.dx, float(y) + 0.5f + c.dy, c.origin, c.direction);
       }
     }
-    Vec3f origin, direction;
-    if (camera->thinLens()) {
-      // The lens point from a second stratified pattern of the same pixel, decorrelated from the
-      // film positions by its own key, so both the film and the lens samples are stratified.
-      const Vec2f lens = cmjSample(s, grid_, lensPattern(pattern));
-      camera->generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, lens.x, lens.y, origin, direction);
+
+    // Under motion blur the rays go one at a time: Embree's packet traversal interpolates moving
+    // geometry at each lane's time with other arithmetic than single rays, and hits would move by
+    // an ulp against the renders made before packets (still scenes hit bit for bit the same).
+    const bool singles = n == 1 || motionBlur_;
+    RTCRayHit single[kCameraPacket];
+    if (singles) {
+      for (uint32_t i = 0; i < n; ++i) {
+        single[i] = makeRay(lane[i].origin, lane[i].direction, std::numeric_limits<float>::infinity(), lane[i].time);
+        rtcIntersect1(embree_.handle(), &context.rtc, &single[i]);
+      }
     } else {
-      camera->generateRay(float(x) + 0.5f + dx, float(y) + 0.5f + dy, origin, direction);
+      int valid[kCameraPacket];
+      for (uint32_t i = 0; i < kCameraPacket; ++i) {
+        const CameraSample& c = lane[i < n ? i : 0];  // idle lanes hold a copy, never traced
+        valid[i] = i < n ? -1 : 0;
+        setLane(packet, i, makeRay(c.origin, c.direction, std::numeric_limits<float>::infinity(), c.time));
+      }
+      rtcIntersect8(valid, embree_.handle(), &coherent, &packet);
     }
 
-    const uint32_t sampleKey = uint32_t(mixBits((uint64_t(pattern) << 32) | s));
-    Vec3f radiance;
-    switch (integrator_.cameraRay(origin, direction, sampleKey, context, shadowRays, radiance, visible)) {
-      case RaySees::AreaLight:
-        samples.addLight(radiance);
-        break;
-      case RaySees::Background:
-        samples.addBackground(radiance);
-        break;
-      case RaySees::Surface:
-        samples.addSurface(radiance, visible.hit, visible.terms->kd, camera->depth(visible.hit.position),
-                           dx * dx + dy * dy, attributes_[size_t(visible.hit.objectIndex)], layout_);
-        if constexpr (kMattes) cryptomatte_.addSurface(mattes, visible.hit.objectIndex, visible.hit.material);
-        break;
+    for (uint32_t i = 0; i < n; ++i) {
+      const CameraSample& c = lane[i];
+      const uint32_t s = first + i;
+      const RTCRayHit rh = singles ? single[i] : laneOf(packet, i);
+      context.time = c.time;
+      const uint32_t sampleKey = uint32_t(mixBits((uint64_t(pattern) << 32) | s));
+      Vec3f radiance;
+      switch (integrator_.cameraHit(c.origin, c.direction, rh, sampleKey, context, shadowRays, radiance, visible)) {
+        case RaySees::AreaLight:
+          samples.addLight(radiance);
+          break;
+        case RaySees::Background:
+          samples.addBackground(radiance);
+          break;
+        case RaySees::Surface:
+          samples.addSurface(radiance, visible.hit, visible.terms->kd, c.camera->depth(visible.hit.position),
+                             c.dx * c.dx + c.dy * c.dy, attributes_[size_t(visible.hit.objectIndex)], layout_);
+          if constexpr (kMattes) cryptomatte_.addSurface(mattes, visible.hit.objectIndex, visible.hit.material);
+          break;
+      }
     }
   }
 

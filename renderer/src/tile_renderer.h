@@ -60,6 +60,7 @@ class TileRenderer {
   std::vector<AttributeSources> attributes_;  // per object
   CryptomatteFilm cryptomatte_;
   Image& image_;
+  const EmbreeScene& embree_;  // camera rays are traced here, in packets
   PerspectiveCamera camera_;
   SampleGrid grid_;
   std::atomic<size_t>& shadowRays_;

@@ -35,14 +35,13 @@ class WhittedIntegrator {
   WhittedIntegrator(const Scene& scene, const FrameState& state, const EmbreeScene& embree, const SceneLights& lights,
                     const LightVisibility& visibility, const SurfaceMaterials& materials);
 
-  // Traces the camera ray from `origin` along the unit `direction` and sets `radiance` to what
-  // comes back along it; fills `visible` where it sees a surface. `sampleKey` identifies the
-  // camera sample (for the light samples); `shadowRays` counts the shadow rays traced.
+  // What the camera ray from `origin` along the unit `direction`, already traced into `rh` (at
+  // context.time), brings back: sets `radiance` and, where it sees a surface, fills `visible`.
+  // The caller traces the camera rays, in packets. `sampleKey` identifies the camera sample
+  // (for the light samples); `shadowRays` counts the shadow rays traced.
   // Inline: it runs once per camera sample, and the film's accumulation follows it.
-  RaySees cameraRay(const Vec3f& origin, const Vec3f& direction, uint32_t sampleKey, TraceContext& context,
-                    size_t& shadowRays, Vec3f& radiance, VisibleSurface& visible) const {
-    RTCRayHit rh = makeRay(origin, direction, std::numeric_limits<float>::infinity(), context.time);
-    rtcIntersect1(embree_.handle(), &context.rtc, &rh);
+  RaySees cameraHit(const Vec3f& origin, const Vec3f& direction, const RTCRayHit& rh, uint32_t sampleKey,
+                    TraceContext& context, size_t& shadowRays, Vec3f& radiance, VisibleSurface& visible) const {
     if (seesAreaLight(origin, direction, rh, radiance)) return RaySees::AreaLight;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       radiance = scene_.background;
