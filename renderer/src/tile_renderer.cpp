@@ -13,10 +13,6 @@ inline uint32_t lensPattern(uint32_t pattern) { return pattern * 0x9e3779b9u + 0
 // ... and of its time samples under motion blur.
 inline uint32_t timePattern(uint32_t pattern) { return pattern * 0x85ebca6bu + 0x165667b1u; }
 
-// Camera rays are traced in packets of this many (Embree's 8-wide packets are native on AVX2 and
-// AVX-512 builds; 16-wide ones are emulated in Debian's).
-constexpr uint32_t kCameraPacket = 8;
-
 // Lane i of an 8-ray packet set to, or read as, one ray and its hit.
 inline void setLane(RTCRayHit8& p, uint32_t i, const RTCRayHit& r) {
   p.ray.org_x[i] = r.ray.org_x, p.ray.org_y[i] = r.ray.org_y, p.ray.org_z[i] = r.ray.org_z;
@@ -68,12 +64,17 @@ void TileRenderer::renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFini
   size_t shadowRays = 0;
   NonFinite tile;
   VisibleSurface visible;  // once per tile: it holds a Material, whose construction is not free
-  CryptomatteFilm::Pixel mattes;
+  CryptomatteFilm::Pixel mattes[kCameraPacket];
   const bool withMattes = cryptomatte_.enabled();
+  // With fewer samples than a packet holds, a packet takes the samples of a run of neighbouring
+  // pixels in the row.
+  const int run = int(std::max<uint32_t>(1, kCameraPacket / grid_.count));
   for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x)
-      tile.add(x, y, withMattes ? renderPixel<true>(x, y, shadowRays, visible, mattes)
-                                : renderPixel<false>(x, y, shadowRays, visible, mattes));
+    for (int x = x0; x < x1; x += run) {
+      const int pixels = std::min(run, x1 - x);
+      if (withMattes) renderPixels<true>(x, y, pixels, shadowRays, visible, mattes, tile);
+      else renderPixels<false>(x, y, pixels, shadowRays, visible, mattes, tile);
+    }
   shadowRays_ += shadowRays;  // once per tile: a shared counter per ray would cost more than the ray
   if (tile.samples) {
     std::lock_guard<std::mutex> lock(nonFiniteMutex);
@@ -82,17 +83,22 @@ void TileRenderer::renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFini
 }
 
 template <bool kMattes>
-size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurface& visible,
-                                 CryptomatteFilm::Pixel& mattes) const {
+void TileRenderer::renderPixels(int x0, int y, int pixels, size_t& shadowRays, VisibleSurface& visible,
+                                CryptomatteFilm::Pixel* mattes, NonFinite& nonFinite) const {
   const RenderSettings& rs = scene_.render;
-  const uint32_t pattern = pixelPatternKey(seed_, uint32_t(x), uint32_t(y));
-  PixelSamples samples(layout_);
-  if constexpr (kMattes) cryptomatte_.clear(mattes);
+  uint32_t patterns[kCameraPacket];
+  std::optional<PixelSamples> film[kCameraPacket];
+  for (int j = 0; j < pixels; ++j) {
+    patterns[j] = pixelPatternKey(seed_, uint32_t(x0 + j), uint32_t(y));
+    film[j].emplace(layout_);
+    if constexpr (kMattes) cryptomatte_.clear(mattes[j]);
+  }
   TraceContext context;
   rtcInitIntersectContext(&context.rtc);
-  // The pixel's camera rays start at one point (or one lens) and part by less than a pixel: a
-  // packet of them is as coherent as rays get, which Embree is told (the flag is worth ~1.5x over
-  // single rays on primary rays; bench_render measures it). Secondary and shadow rays stay single.
+  // A pixel's camera rays start at one point (or one lens) and part by less than a pixel, a run
+  // of neighbours' by a few pixels: a packet of them is as coherent as rays get, which Embree is
+  // told (the flag is worth ~1.5x over single rays on primary rays; bench_render measures it).
+  // Secondary and shadow rays stay single.
   RTCIntersectContext coherent;
   rtcInitIntersectContext(&coherent);
   coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -105,12 +111,15 @@ size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurfac
     const PerspectiveCamera* camera;
   };
   CameraSample lane[kCameraPacket];
+  const uint32_t total = uint32_t(pixels) * grid_.count;  // the run's samples, pixel by pixel
   std::optional<PerspectiveCamera> movingCamera[kCameraPacket];
   RTCRayHit8 packet;
-  for (uint32_t first = 0; first < grid_.count; first += kCameraPacket) {
-    const uint32_t n = std::min(kCameraPacket, grid_.count - first);
+  for (uint32_t first = 0; first < total; first += kCameraPacket) {
+    const uint32_t n = std::min(kCameraPacket, total - first);
     for (uint32_t i = 0; i < n; ++i) {
-      const uint32_t s = first + i;
+      const uint32_t j = (first + i) / grid_.count, s = (first + i) % grid_.count;
+      const uint32_t pattern = patterns[j];
+      const int x = x0 + int(j);
       CameraSample& c = lane[i];
       const Vec2f u = cmjSample(s, grid_, pattern);
       c.dx = filterOffset(rs.filter, u.x), c.dy = filterOffset(rs.filter, u.y);
@@ -158,7 +167,9 @@ size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurfac
 
     for (uint32_t i = 0; i < n; ++i) {
       const CameraSample& c = lane[i];
-      const uint32_t s = first + i;
+      const uint32_t j = (first + i) / grid_.count, s = (first + i) % grid_.count;
+      const uint32_t pattern = patterns[j];
+      PixelSamples& samples = *film[j];
       const RTCRayHit rh = singles ? single[i] : laneOf(packet, i);
       context.time = c.time;
       const uint32_t sampleKey = uint32_t(mixBits((uint64_t(pattern) << 32) | s));
@@ -173,17 +184,20 @@ size_t TileRenderer::renderPixel(int x, int y, size_t& shadowRays, VisibleSurfac
         case RaySees::Surface:
           samples.addSurface(radiance, visible.hit, visible.terms->kd, c.camera->depth(visible.hit.position),
                              c.dx * c.dx + c.dy * c.dy, attributes_[size_t(visible.hit.objectIndex)], layout_);
-          if constexpr (kMattes) cryptomatte_.addSurface(mattes, visible.hit.objectIndex, visible.hit.material);
+          if constexpr (kMattes) cryptomatte_.addSurface(mattes[j], visible.hit.objectIndex, visible.hit.material);
           break;
       }
     }
   }
 
-  float* out = &image_.pixels[(size_t(y - image_.originY) * size_t(image_.width) + size_t(x - image_.originX)) *
-                              size_t(layout_.count)];
-  samples.write(layout_, grid_.count, out);
-  if constexpr (kMattes) cryptomatte_.write(mattes, grid_.count, out);
-  return samples.nonFinite();
+  for (int j = 0; j < pixels; ++j) {
+    const int x = x0 + j;
+    float* out = &image_.pixels[(size_t(y - image_.originY) * size_t(image_.width) + size_t(x - image_.originX)) *
+                                size_t(layout_.count)];
+    film[j]->write(layout_, grid_.count, out);
+    if constexpr (kMattes) cryptomatte_.write(mattes[j], grid_.count, out);
+    nonFinite.add(x, y, film[j]->nonFinite());
+  }
 }
 
 }  // namespace geri::detail

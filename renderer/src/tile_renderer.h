@@ -48,12 +48,18 @@ class TileRenderer {
   void renderTile(int x0, int y0, int x1, int y1, NonFinite& nonFinite, std::mutex& nonFiniteMutex) const;
 
  private:
-  // Renders pixel (x, y) into the image; returns how many of its samples were not finite.
-  // `visible`: the tile's scratch for the surface a sample sees; `mattes`: its Cryptomatte
-  // accumulators, with kMattes (a template parameter, so that a render without Cryptomatte AOVs
-  // runs the per-sample loop it ran before they existed).
+  // Camera rays are traced in packets of this many (Embree's 8-wide packets are native on AVX2
+  // and AVX-512 builds; 16-wide ones are emulated in Debian's).
+  static constexpr uint32_t kCameraPacket = 8;
+
+  // Renders the `pixels` (1 to kCameraPacket) pixels from (x0, y) rightwards into the image, and
+  // counts in `nonFinite` their samples that were not finite. `visible`: the tile's scratch for
+  // the surface a sample sees; `mattes`: its Cryptomatte accumulators, one per pixel, with
+  // kMattes (a template parameter, so that a render without Cryptomatte AOVs runs the per-sample
+  // loop it ran before they existed).
   template <bool kMattes>
-  size_t renderPixel(int x, int y, size_t& shadowRays, VisibleSurface& visible, CryptomatteFilm::Pixel& mattes) const;
+  void renderPixels(int x0, int y, int pixels, size_t& shadowRays, VisibleSurface& visible,
+                    CryptomatteFilm::Pixel* mattes, NonFinite& nonFinite) const;
 
   const Scene& scene_;
   const ChannelLayout& layout_;
