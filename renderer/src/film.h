@@ -90,7 +90,7 @@ class PixelSamples {
       }
       for (int c = 0; c < channel.components; ++c) sums[c] += interpolate(*a, hit.triangle, hit.u, hit.v, c);
     }
-    nearestDepth_ = std::fmin(nearestDepth_, depth);
+    if (depth < nearestDepth_) nearestDepth_ = depth;  // std::fmin's result (a NaN depth is passed over), without its libm call
     if (centreDistance < objectIdDistance_) {
       objectIdDistance_ = centreDistance;
       objectId_ = float(hit.objectIndex + 1);

@@ -103,9 +103,11 @@ inline Vec2f cmjSample(uint32_t s, const SampleGrid& g, uint32_t pattern) {
   const float jy = hashToUnitFloat(s, pattern * 0x368cc8b7);
   Vec2f r((float(column) + (float(sy) + jx) / float(g.n)) / float(g.m),
           (float(row) + (float(sx) + jy) / float(g.m)) / float(g.n));
-  // Guard the open interval against float rounding.
-  r.x = std::fmin(r.x, 0x1.fffffep-1f);
-  r.y = std::fmin(r.y, 0x1.fffffep-1f);
+  // Guard the open interval against float rounding. (A comparison, not std::fmin, which without
+  // -ffinite-math-only is a libm call per sample; the result is the same, NaN included.)
+  constexpr float kBelowOne = 0x1.fffffep-1f;
+  r.x = r.x < kBelowOne ? r.x : kBelowOne;
+  r.y = r.y < kBelowOne ? r.y : kBelowOne;
   return r;
 }
 
