@@ -18,6 +18,7 @@ add_executable(geri_tests
   test_exr_header.cpp
   test_crop.cpp
   test_sampling.cpp
+  test_bvh_layout.cpp
   test_render_limits.cpp
   test_hostile_input.cpp
   test_curves.cpp
@@ -97,6 +98,7 @@ set(GERI_TEST_SUITES
   vertex_colors
   crop
   sampling
+  bvh_layout
   scene_schema
   cryptomatte
   warp

@@ -113,15 +113,28 @@ Transform GeometryRecord::worldFromObjectAt(float time) const {
   return Transform(m);
 }
 
+bool compactLayout(const Scene& scene) {
+  switch (scene.render.bvh) {
+    case RenderSettings::BvhLayout::Fast: return false;
+    case RenderSettings::BvhLayout::Compact: return true;
+    case RenderSettings::BvhLayout::Auto: break;
+  }
+  size_t triangles = 0;
+  for (const Object& o : scene.objects) triangles += o.mesh.triangleCount();
+  return triangles >= RenderSettings::kCompactBvhTriangles;
+}
+
 EmbreeScene::EmbreeScene(const Scene& scene, int threads, int timeSteps) : timeSteps_(std::max(1, timeSteps)) {
   const std::string config = "threads=" + std::to_string(threads > 0 ? threads : 0);
   device_.reset(rtcNewDevice(config.c_str()));
   if (!device_) throw RuntimeError("cannot create the Embree device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device_.get(), recordDeviceError, &error_);
+  compact_ = compactLayout(scene);
   auto newScene = [&] {
     std::unique_ptr<RTCSceneTy, SceneRelease> s(rtcNewScene(device_.get()));
     throwIfFailed("creating a scene");
     rtcSetSceneBuildQuality(s.get(), RTC_BUILD_QUALITY_MEDIUM);
+    if (compact_) rtcSetSceneFlags(s.get(), RTC_SCENE_FLAG_COMPACT);
     return s;
   };
   top_ = newScene();

@@ -35,6 +35,10 @@ struct GeometryRecord {
 // structure for the whole sequence: each moving object is its own scene under an instance, the
 // still objects share one scene under an identity instance, and a frame only moves instances and
 // rebuilds the small top level.
+// Whether the scene's trees take Embree's compact layout: render.bvh, or under "auto" whether
+// its objects have kCompactBvhTriangles triangles or more.
+bool compactLayout(const Scene& scene);
+
 class EmbreeScene {
  public:
   // `timeSteps`: the transforms per moving object and frame (≥ 2 for motion blur).
@@ -57,6 +61,8 @@ class EmbreeScene {
   const GeometryRecord& record(size_t objectIndex) const { return records_[objectIndex]; }
   // A length scale of the scene (bounding-box diagonal), for epsilons that must be relative.
   float extent() const { return extent_; }
+  // Whether the trees have Embree's compact layout (render.bvh, or "auto" on a large scene).
+  bool compact() const { return compact_; }
 
  private:
   void throwIfFailed(const char* during);
@@ -74,6 +80,7 @@ class EmbreeScene {
   std::vector<RTCGeometry> instances_;  // per object: its instance (owned by top_), or null
   unsigned stillInstance_ = RTC_INVALID_GEOMETRY_ID;
   int timeSteps_ = 1;
+  bool compact_ = false;
   std::vector<GeometryRecord> records_;
   std::vector<SphereData> spheres_;
   float extent_ = 1.0f;

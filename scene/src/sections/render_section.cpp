@@ -55,7 +55,7 @@ FeatureLines readFeatureLines(const Node& node) {
 
 void readRenderSection(const Node& node, const SceneFile& file, RenderSettings& r, AttributeAovs& attributeAovs) {
   ObjectReader o(node, {"width", "height", "spp", "max_depth", "light_samples", "seed", "output", "preview", "aovs",
-                        "cryptomatte_levels", "filter", "pixel_type", "frames", "shutter", "lines"});
+                        "cryptomatte_levels", "filter", "pixel_type", "bvh", "frames", "shutter", "lines"});
   o.finish();
   if (auto v = o.optional("width")) r.width = int(v->integer(1, kMaxImageSide));
   if (auto v = o.optional("height")) r.height = int(v->integer(1, kMaxImageSide));
@@ -90,6 +90,14 @@ void readRenderSection(const Node& node, const SceneFile& file, RenderSettings& 
     else if (f == "tent") r.filter = PixelFilter::Tent;
     else if (f == "gaussian") r.filter = PixelFilter::Gaussian;
     else v->fail("unknown filter \"" + f + "\"" + didYouMean(f, choices) + "; expected one of " + joinQuoted(choices));
+  }
+  if (auto v = o.optional("bvh")) {
+    const std::string b = v->string();
+    const std::vector<std::string> choices{"auto", "fast", "compact"};
+    if (b == "auto") r.bvh = RenderSettings::BvhLayout::Auto;
+    else if (b == "fast") r.bvh = RenderSettings::BvhLayout::Fast;
+    else if (b == "compact") r.bvh = RenderSettings::BvhLayout::Compact;
+    else v->fail("unknown bvh layout \"" + b + "\"" + didYouMean(b, choices) + "; expected one of " + joinQuoted(choices));
   }
   if (auto v = o.optional("frames")) {
     ObjectReader f(*v, {"start", "end", "step", "fps"});

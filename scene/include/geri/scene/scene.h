@@ -70,6 +70,12 @@ struct RenderSettings {
   int cryptomatteLevels = 6;  // ranked (id, coverage) pairs per pixel of each Cryptomatte AOV
   PixelFilter filter = PixelFilter::Box;
   ExrPixelType pixelType = ExrPixelType::Half;
+  // The ray-tracing acceleration structure's layout: Fast (Embree's default: triangles' vertices
+  // copied into the leaves, the fastest to trace), Compact (leaves hold indices: about half the
+  // memory, built faster, traced about 20% slower), or Auto: Compact from kCompactBvhTriangles
+  // triangles in the scene, where memory and the build outweigh the tracing.
+  enum class BvhLayout { Auto, Fast, Compact } bvh = BvhLayout::Auto;
+  static constexpr size_t kCompactBvhTriangles = 8'000'000;
   FrameRange frames;
   FeatureLines lines;  // render.lines: the default of every mesh object without its own "lines"
   double fps = 24;
