@@ -236,7 +236,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, int timeSteps) : timeS
     rtcAttachGeometryByID(top_.get(), instance, unsigned(i));
     rtcReleaseGeometry(instance);  // the top scene keeps it
     instances_[i] = instance;
-    records_[i].steps.assign(size_t(timeSteps_), object.worldFromObject);
+    records_[i].setSteps(std::vector<Transform>(size_t(timeSteps_), object.worldFromObject));
     throwIfFailed("creating an instance");
   }
   if (animated) {
@@ -272,7 +272,7 @@ void EmbreeScene::place(const std::vector<std::vector<Transform>>& steps) {
       rtcSetGeometryTransform(instances_[i], unsigned(k), RTC_FORMAT_FLOAT3X4_ROW_MAJOR, rowMajor);
     }
     rtcCommitGeometry(instances_[i]);
-    records_[i].steps = steps[i];
+    records_[i].setSteps(steps[i]);
   }
   if (!any) return;
   rtcCommitScene(top_.get());

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace geri::detail {
@@ -27,18 +28,29 @@ struct GeometryRecord {
   // Moving objects are instances: their placement at each of the frame's time steps (one
   // without motion blur), interpolated linearly between steps as Embree does.
   std::vector<Transform> steps;
+  // With one step, its inverse, computed once per placement rather than once per hit.
+  Transform objectFromWorldStill;
   bool instanced() const { return !steps.empty(); }
   Transform worldFromObjectAt(float time) const;
+  // The inverse of worldFromObjectAt(time), `worldFromObject`.
+  Transform objectFromWorldAt(const Transform& worldFromObject) const {
+    return steps.size() == 1 ? objectFromWorldStill : worldFromObject.inverse();
+  }
+  // Sets steps (and the inverse of a single one).
+  void setSteps(std::vector<Transform> placements) {
+    steps = std::move(placements);
+    if (steps.size() == 1) objectFromWorldStill = steps[0].inverse();
+  }
 };
+
+// Whether the scene's trees take Embree's compact layout: render.bvh, or under "auto" whether
+// its objects have kCompactBvhTriangles triangles or more.
+bool compactLayout(const Scene& scene);
 
 // Still scenes are one flat Embree scene. Animated ones keep every mesh's acceleration
 // structure for the whole sequence: each moving object is its own scene under an instance, the
 // still objects share one scene under an identity instance, and a frame only moves instances and
 // rebuilds the small top level.
-// Whether the scene's trees take Embree's compact layout: render.bvh, or under "auto" whether
-// its objects have kCompactBvhTriangles triangles or more.
-bool compactLayout(const Scene& scene);
-
 class EmbreeScene {
  public:
   // `timeSteps`: the transforms per moving object and frame (≥ 2 for motion blur).

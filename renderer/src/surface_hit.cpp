@@ -18,7 +18,7 @@ void surfaceAt(const EmbreeScene& embree, const RTCRayHit& rh, Vec3f origin, Vec
   // A moving object's hit is found in its own space and carried out to the world.
   if (record.instanced()) {
     hit.worldFromObject = record.worldFromObjectAt(time);
-    const Transform objectFromWorld = hit.worldFromObject->inverse();
+    const Transform objectFromWorld = record.objectFromWorldAt(*hit.worldFromObject);
     origin = objectFromWorld.applyToPoint(origin);
     direction = objectFromWorld.applyToVector(direction);
   }
