@@ -11,6 +11,7 @@ add_library(geri_geometry STATIC
   # io: one reader per format, the writer
   src/io/read_mesh.cpp
   src/io/read_obj.cpp
+  src/io/obj_parse.cpp
   src/io/read_ply.cpp
   src/io/read_off.cpp
   src/io/read_stl.cpp

@@ -30,6 +30,7 @@ add_executable(geri_tests
   test_npr.cpp
   geometry/test_mesh_io.cpp
   geometry/test_mesh_files.cpp
+  geometry/test_obj_parse.cpp
   geometry/test_gltf_compressed.cpp
   geometry/test_halfedge_mesh.cpp
   geometry/test_mesh_write.cpp
@@ -48,7 +49,8 @@ add_executable(geri_tests
   test_compare.cpp
   compare/test_flip.cpp
 )
-target_link_libraries(geri_tests PRIVATE geri_renderer_internal geri_imageio geri_compare geri_animation geri_geometry_internal geri_scene_internal geri_compare_internal doctest::doctest OpenImageIO::OpenImageIO)
+# tinyobjloader: test_obj_parse.cpp compares geri's OBJ parser with it.
+target_link_libraries(geri_tests PRIVATE geri_renderer_internal geri_imageio geri_compare geri_animation geri_geometry_internal geri_scene_internal geri_compare_internal doctest::doctest OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader)
 target_include_directories(geri_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(geri_tests PRIVATE GERI_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
                                               GERI_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -64,6 +66,7 @@ set(GERI_TEST_SUITES
   halfedge_mesh
   mesh_io
   mesh_files
+  obj_parse
   scene_loader
   camera
   phong

@@ -7,6 +7,8 @@
 #include "geri/geometry/mesh_io.h"
 #include "geri/geometry/point_cloud.h"
 
+#include "obj_parse.h"
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -23,6 +25,16 @@ PolygonMesh readPly(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readOff(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readStl(const std::string& path, MeshReadWarnings& warnings);
 PolygonMesh readGltf(const std::string& path, bool binary, MeshReadWarnings& warnings);
+// readObj with its parser chosen and its chunks sized, for the tests that compare the parsers:
+// geri's (obj_parse.h; a file it declines through tinyobjloader, as readObj reads), or
+// tinyobjloader alone. `parsedBy`, when given, says which one read the file.
+enum class ObjParser { Geri, Tinyobjloader };
+struct ObjReadOptions {
+  ObjParseOptions parse;
+  bool geriParser = true;
+};
+PolygonMesh readObj(const std::string& path, MeshReadWarnings& warnings, const ObjReadOptions& options,
+                    ObjParser* parsedBy);
 // The vertices alone, for point clouds (readPointCloud): PLY's vertex element (a face element,
 // if any, skipped) and OBJ's 'v' and 'vn' lines (normals only when there is one per 'v').
 PointCloud readPlyPoints(const std::string& path);
