@@ -346,6 +346,10 @@ TEST_CASE("what geri's parser declines goes to tinyobjloader, as before") {
       {"uv index without uvs", triangle + "f 1/1 2/1 3/1\n"},
       {"skin weight", triangle + "vw 0 0 1\nf 1 2 3\n"},
       {"bad line index", triangle + "l 1 x\nf 1 2 3\n"},
+      // tinyobjloader skips one blank after 'l' and 'p' and fails on a line of blanks after it
+      // (found by fuzzing the two parsers against each other).
+      {"points line of blanks", triangle + "f 1 2 3\np  \n"},
+      {"second blank after 'l'", triangle + "f 1 2 3\nl  1 2\n"},
   };
   for (const auto& [what, text] : declined) {
     INFO(what);

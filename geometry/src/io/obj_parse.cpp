@@ -16,7 +16,8 @@
 //    before the last coordinate tinyobjloader reads (it takes '#' for a number it cannot read
 //    and goes on reading coordinates from the comment);
 //  - in 'f', 'l' and 'p' lines, a corner other than i, i/j, i//k or i/j/k with non-zero integers
-//    of magnitude below 2^31, a face of fewer than three corners, and any '#';
+//    of magnitude below 2^31, a face of fewer than three corners, and any '#'; in 'l' and 'p'
+//    lines, a second blank after the keyword;
 //  - a uv (normal) index in a file without 'vt' ('vn') lines, unless it resolves to -1;
 //  - 'vw' (skin weight) lines; more than 2^31 - 1 vertices, uvs or normals.
 #include "obj_parse.h"
@@ -364,7 +365,7 @@ class ChunkParser {
         case Keyword::SkinWeight: ok = false; break;
         case Keyword::Face: ok = face(p); break;
         case Keyword::Line:
-        case Keyword::Point: ok = indicesOnly(p); break;
+        case Keyword::Point: ok = !isBlank(p[1]) && indicesOnly(p); break;
         case Keyword::UseMaterial: ok = useMaterial(p, end); break;
         case Keyword::MaterialLibrary: ok = materialLibrary(p, end); break;
         case Keyword::Other: ok = skipLine(p, end); break;
@@ -455,7 +456,9 @@ class ChunkParser {
     return finishLine(p);
   }
 
-  // 'l' and 'p': nothing of them is kept, but tinyobjloader fails on an index it cannot read.
+  // 'l' and 'p': nothing of them is kept, but tinyobjloader fails on an index it cannot read
+  // (and, as it skips only the one blank after the keyword, on a line of blanks after it: the
+  // caller declines a second blank there).
   static bool indicesOnly(const char*& p) {
     for (;;) {
       skipBlanks(p);
