@@ -145,6 +145,14 @@ Keyword keywordAt(const char*& p) {
   }
 }
 
+// 0x80 in each byte of `word` that equals `c`, 0 in the others (exact per byte: adding 0x7F to
+// the low seven bits of a byte sets its high bit unless they are all 0, and never carries out).
+uint64_t bytesEqual(uint64_t word, char c) {
+  constexpr uint64_t kLow = 0x7F7F7F7F7F7F7F7Fu, kOnes = 0x0101010101010101u;
+  const uint64_t x = word ^ (kOnes * static_cast<unsigned char>(c));
+  return ~(((x & kLow) + kLow) | x) & ~kLow;
+}
+
 // Whether the eight bytes of `word` are all ASCII digits: their high nibble is 3, and stays 3
 // when 6 is added (0x3A..0x3F become 0x40..0x45; no carry crosses a byte once the first holds).
 bool eightDigits(uint64_t word) {
@@ -154,7 +162,7 @@ bool eightDigits(uint64_t word) {
 
 // The value of eight ASCII digits loaded little-endian (the first digit in the lowest byte),
 // in three multiplications instead of eight: pairs of digits (10 a + b) into 16-bit lanes, then
-// lanes 1 and 3 take 100 x lane 0 and 2 plus their own (four-digit groups), joined last.
+// lanes 1 and 3 take 100 x lanes 0 and 2 plus their own (four-digit groups), joined last.
 uint64_t valueOfEightDigits(uint64_t word) {
   word -= 0x3030303030303030u;
   word = (word * 10 + (word >> 8)) & 0x00FF00FF00FF00FFu;
@@ -162,21 +170,21 @@ uint64_t valueOfEightDigits(uint64_t word) {
   return ((word >> 16) & 0xFFFF) * 10000 + ((word >> 48) & 0xFFFF);
 }
 
-// Appends the digits at `p` to `mantissa` (wrapping past 19 of them: the caller counts), eight
-// at a time while eight bytes of the chunk are left.
+// Appends the digits at `p` to `mantissa` (wrapping past 19 of them: the callers count): eight
+// at a time while eight bytes of the chunk are left (`end`) and all are digits, as in the long
+// fractions writers of floats print, then one at a time.
 void readDigits(const char*& p, const char* end, uint64_t& mantissa) {
+  const char* q = p;
+  uint64_t value = mantissa;
 #if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  while (end - p >= 8) {
-    uint64_t word;
-    std::memcpy(&word, p, sizeof word);
-    if (!eightDigits(word)) break;
-    mantissa = mantissa * 100000000 + valueOfEightDigits(word);
-    p += 8;
-  }
+  for (uint64_t word; end - q >= 8 && (std::memcpy(&word, q, sizeof word), eightDigits(word)); q += 8)
+    value = value * 100000000 + valueOfEightDigits(word);
 #else
   (void)end;
 #endif
-  for (; isDigit(*p); ++p) mantissa = mantissa * 10 + unsigned(*p - '0');
+  for (; isDigit(*q); ++q) value = value * 10 + unsigned(*q - '0');
+  p = q;
+  mantissa = value;
 }
 
 // The exact powers of ten a double holds.
@@ -185,8 +193,8 @@ constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7
 
 // The decimal number at `p`, rounded to the nearest float as strtof and std::from_chars round
 // it. tinyobjloader's own arithmetic (a double, then a float) gives the same float but for
-// values within about 1e-16 (relative) of a midpoint between two floats, which no writer of
-// floats produces. False for anything but a plain decimal number followed by a blank or the
+// values within about 1e-16 (relative) of a midpoint between two floats, about one number in
+// 10^8 by chance (none in the files of the test suite and the benchmarks). False for anything but a plain decimal number followed by a blank or the
 // line's end, for one beyond float's range, and for an exponent beyond ±300 (tinyobjloader's
 // powers of 5 overflow there: 0e500 is NaN to it).
 bool readFloat(const char*& p, const char* end, float& out) {
@@ -251,13 +259,16 @@ bool readFloat(const char*& p, const char* end, float& out) {
 // A face index as tinyobjloader reads it with atoi, limited to what atoi reads the same way
 // in every C library: [+-] digits, non-zero (zero is no OBJ index), magnitude below 2^31.
 bool readIndex(const char*& p, int64_t& out) {
-  const bool negative = *p == '-';
-  if (*p == '-' || *p == '+') ++p;
-  int64_t value = 0;
-  const char* const digits = p;
-  for (; isDigit(*p) && p - digits < 11; ++p) value = value * 10 + (*p - '0');
-  if (p == digits || value == 0 || value > std::numeric_limits<int32_t>::max() || isDigit(*p)) return false;
-  out = negative ? -value : value;
+  const char* q = p;
+  const bool negative = *q == '-';
+  if (*q == '-' || *q == '+') ++q;
+  uint64_t value = 0;
+  const char* const digits = q;
+  for (; isDigit(*q); ++q) value = value * 10 + unsigned(*q - '0');  // wraps past 19 digits: counted below
+  if (q == digits || q - digits > 10 || value == 0 || value > uint64_t(std::numeric_limits<int32_t>::max()))
+    return false;
+  p = q;
+  out = negative ? -int64_t(value) : int64_t(value);
   return true;
 }
 
@@ -304,6 +315,37 @@ struct Counts {
   }
 };
 
+// The words of a face line from `p` (its keyword's blank) to its '\n' at `newline`: the bytes
+// that are no blank and follow one, eight at a time where eight bytes of the chunk are left
+// (`end`); '\r' counts as a blank, as "\r\n" ends a line.
+size_t wordsBefore(const char* p, const char* newline, const char* end) {
+  const auto isBlankByte = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  size_t words = 0;
+  bool previousBlank = true;
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  for (; newline - p >= 8 || (newline > p && end - p >= 8); p += 8) {
+    uint64_t word;
+    std::memcpy(&word, p, sizeof word);
+    uint64_t blanks = bytesEqual(word, ' ') | bytesEqual(word, '\t') | bytesEqual(word, '\r');
+    // The bytes past the line count as blanks: they start no word of it.
+    if (newline - p < 8) blanks |= ~uint64_t(0) << (8 * (newline - p)) & 0x8080808080808080u;
+    const uint64_t blankBefore = (blanks << 8) | (previousBlank ? 0x80u : 0u);
+    const uint64_t starts = ~blanks & blankBefore & 0x8080808080808080u;
+    words += ((starts >> 7) * 0x0101010101010101u) >> 56;  // the high bits summed in the top byte
+    previousBlank = (blanks >> 63) != 0;
+  }
+  if (p >= newline) return words;
+#else
+  (void)end;
+#endif
+  for (; p < newline; ++p) {
+    const bool blank = isBlankByte(*p);
+    words += previousBlank && !blank;
+    previousBlank = blank;
+  }
+  return words;
+}
+
 // The first pass: a chunk's statements counted, corners as the blank-separated words of 'f'
 // lines (what the second pass reads as corners, where it reads the line at all).
 Counts countStatements(const char* p, const char* end) {
@@ -316,13 +358,7 @@ Counts countStatements(const char* p, const char* end) {
       case Keyword::Face: {
         ++counts.faces;
         const auto* newline = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
-        // The words' starts: bytes that are no blank after one that is (the first after the
-        // keyword's blank), counted without a branch or a dependence between bytes, so that
-        // the compiler vectorizes the loop.
-        const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-        size_t words = 0;
-        for (const char* q = p; q < newline; ++q) words += size_t(!blank(q[0]) & blank(q[-1]));
-        counts.corners += words;
+        counts.corners += wordsBefore(p, newline, end);
         p = newline;
         break;
       }
@@ -508,7 +544,6 @@ std::vector<std::string_view> chunksOf(std::string_view text, size_t bytes) {
 
 bool parseObjStatements(std::string_view text, const ObjParseOptions& options, ObjStatements& out) {
   out = ObjStatements();
-  if (std::memchr(text.data(), '\0', text.size())) return false;
   // The last line, when no '\n' ends it, from a copy with one: what tinyobjloader reads the same
   // way (a last "\r" at the end of the text ends its line too, and becomes "\r\n").
   std::string lastLine;
@@ -526,7 +561,12 @@ bool parseObjStatements(std::string_view text, const ObjParseOptions& options, O
   };
 
   std::vector<Counts> counted(chunks.size());
-  eachChunk([&](size_t c, const char* begin, const char* end) { counted[c] = countStatements(begin, end); });
+  std::atomic<bool> declined{false};
+  eachChunk([&](size_t c, const char* begin, const char* end) {
+    if (std::memchr(begin, '\0', size_t(end - begin))) declined = true;
+    counted[c] = countStatements(begin, end);
+  });
+  if (declined) return false;
   std::vector<Counts> first(chunks.size());
   Counts total;
   for (size_t c = 0; c < chunks.size(); ++c) {
@@ -550,7 +590,6 @@ bool parseObjStatements(std::string_view text, const ObjParseOptions& options, O
   if (total.normals > 0) allocate(out.normalIndices, total.corners);
 
   std::vector<ChunkResult> results(chunks.size());
-  std::atomic<bool> declined{false};
   eachChunk([&](size_t c, const char* begin, const char* end) {
     if (declined.load(std::memory_order_relaxed)) return;  // the result is thrown away
     if (!ChunkParser(out, first[c], counted[c], results[c]).parse(begin, end)) declined = true;
