@@ -148,7 +148,10 @@ void TileRenderer::renderPixels(int x0, int y, int pixels, size_t& shadowRays, V
     // Under motion blur the rays go one at a time: Embree's packet traversal interpolates moving
     // geometry at each lane's time with other arithmetic than single rays, and hits would move by
     // an ulp against the renders made before packets (still scenes hit bit for bit the same).
-    const bool singles = n == 1 || motionBlur_;
+    // Packets are switched off: under AddressSanitizer rtcIntersect8 faults inside Embree (a
+    // read at a small wild address) on sphere and mesh scenes, which the release build does not
+    // show; until that is understood every camera ray goes alone, as before packets.
+    const bool singles = !kCameraPackets || n == 1 || motionBlur_;
     RTCRayHit single[kCameraPacket];
     if (singles) {
       for (uint32_t i = 0; i < n; ++i) {

@@ -51,6 +51,7 @@ class TileRenderer {
   // Camera rays are traced in packets of this many (Embree's 8-wide packets are native on AVX2
   // and AVX-512 builds; 16-wide ones are emulated in Debian's).
   static constexpr uint32_t kCameraPacket = 8;
+  static constexpr bool kCameraPackets = false;  // see renderPixels
 
   // Renders the `pixels` (1 to kCameraPacket) pixels from (x0, y) rightwards into the image, and
   // counts in `nonFinite` their samples that were not finite. `visible`: the tile's scratch for
